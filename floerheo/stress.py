@@ -1,0 +1,74 @@
+"""Stress of a floe assembly from contacts and floe motion (spec section 6).
+
+2d stresses are forces per unit length [N/m]; divided by the floe thickness h
+they are in Pa. Signs: tension positive, so p = -(s11 + s22)/2 > 0 in compression.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dumps import CONTACT_COLUMNS
+
+_C = {name: k for k, name in enumerate(CONTACT_COLUMNS)}
+
+
+def contact_weights(contacts: np.ndarray, region_type: int = 2) -> np.ndarray:
+    """Share of each contact in the control volume: 1 if both floes are in it, 1/2
+    if one is (a contact through the boundary), 0 otherwise - the per-floe split
+    of LAMMPS's compute stress/atom."""
+    return 0.5 * ((contacts[:, _C["type_i"]] == region_type).astype(float)
+                  + (contacts[:, _C["type_j"]] == region_type).astype(float))
+
+
+def contact_stress(contacts: np.ndarray, area_m2: float, weights: np.ndarray | None = None) -> np.ndarray:
+    """sigma^c_ab = (1/V) sum_n f_{n,a} l_{n,b}  (2x2, N/m, not symmetrised).
+
+    f is the contact force (normal + tangential) on floe i and l = x_j - x_i the
+    branch vector from i to j, so a compressive contact adds a negative stress.
+    """
+    if contacts.shape[0] == 0:
+        return np.zeros((2, 2))
+    w = np.ones(contacts.shape[0]) if weights is None else weights
+    f = contacts[:, [_C["fn_x"], _C["fn_y"]]] + contacts[:, [_C["ft_x"], _C["ft_y"]]]
+    branch = -contacts[:, [_C["dx"], _C["dy"]]]
+    return np.einsum("n,na,nb->ab", w, f, branch) / area_m2
+
+
+def kinetic_stress(mass_kg, vx_fluct, vy_fluct, area_m2: float) -> np.ndarray:
+    """Translational kinetic stress -(1/V) sum m u'_a u'_b (2x2, N/m); u' is the
+    fluctuation about the mean velocity profile (chosen by the caller)."""
+    u = np.column_stack([vx_fluct, vy_fluct])
+    return -np.einsum("n,na,nb->ab", np.asarray(mass_kg), u, u) / area_m2
+
+
+def rotational_stress(inertia_kg_m2, omega_rad_s, area_m2: float) -> np.ndarray:
+    """(1/(2V)) sum M Omega^2 delta_ab (2x2, N/m): tensile, no shear part."""
+    return np.eye(2) * 0.5 * np.sum(np.asarray(inertia_kg_m2) * np.asarray(omega_rad_s) ** 2) / area_m2
+
+
+def pressure(sigma: np.ndarray) -> float:
+    """p = -(s11 + s22)/2 (compression positive)."""
+    return float(-(sigma[0, 0] + sigma[1, 1]) / 2)
+
+
+def shear_stress(sigma: np.ndarray) -> float:
+    """tau = s12 (x1 momentum carried across x2 planes; positive when the top moves +x1)."""
+    return float(sigma[0, 1])
+
+
+def binned_mean_velocity(height_m, vx, vy, mass, edges_m):
+    """Mass-weighted mean (u1, u2) per x2 bin; bins without floes get the nearest filled value."""
+    idx = np.clip(np.digitize(height_m, edges_m) - 1, 0, len(edges_m) - 2)
+    nb = len(edges_m) - 1
+    m = np.bincount(idx, weights=mass, minlength=nb)
+    ux = np.bincount(idx, weights=mass * vx, minlength=nb)
+    uy = np.bincount(idx, weights=mass * vy, minlength=nb)
+    filled = m > 0
+    centres = 0.5 * (edges_m[1:] + edges_m[:-1])
+    ux = np.where(filled, ux / np.where(filled, m, 1), np.nan)
+    uy = np.where(filled, uy / np.where(filled, m, 1), np.nan)
+    if filled.any() and not filled.all():
+        ux = np.interp(centres, centres[filled], ux[filled])
+        uy = np.interp(centres, centres[filled], uy[filled])
+    return ux, uy, idx

@@ -1,0 +1,51 @@
+/* Registration of the floerheo LAMMPS styles (one entry per style).
+
+   The LAMMPS wheel does not ship lammpsplugin.h, so the registration struct
+   is declared here with the layout documented in the LAMMPS manual
+   ("Writing plugins"). */
+
+#include "fix_floe_drag.h"
+
+using namespace LAMMPS_NS;
+
+extern "C" {
+typedef void *(lammpsplugin_factory1)(void *);
+typedef void *(lammpsplugin_factory2)(void *, int, char **);
+typedef void(lammpsplugin_factory3)(void *, int, char **);
+
+typedef struct {
+  const char *version;
+  const char *style;
+  const char *name;
+  const char *info;
+  const char *author;
+  union {
+    lammpsplugin_factory1 *v1;
+    lammpsplugin_factory2 *v2;
+    lammpsplugin_factory3 *v3;
+  } creator;
+  void *handle;
+} lammpsplugin_t;
+
+typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
+}
+
+static Fix *floe_drag_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFloeDrag(lmp, argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+  lammpsplugin_t plugin;
+
+  plugin.version = FLOERHEO_LAMMPS_VERSION;
+  plugin.style = "fix";
+  plugin.name = "floe/drag";
+  plugin.info = "floerheo quadratic ice-ocean drag on floes";
+  plugin.author = "floerheo developers";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_drag_creator;
+  plugin.handle = handle;
+  (*register_plugin)(&plugin, lmp);
+}
