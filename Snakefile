@@ -1,0 +1,29 @@
+# floerheo: simple-shear rheology of sea-ice floes on LAMMPS.
+#   snakemake --profile profiles/local                      (config/config.yaml, the small default)
+#   snakemake --profile profiles/local --configfile config/herman2022.yaml
+# Stages, one rule file each: floes -> prepare -> shear -> reduce -> fit -> figures.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+# The default config only when none is given: Snakemake would otherwise merge
+# the default's keys into a --configfile that leaves them out.
+if not config:
+
+    configfile: "config/config.yaml"
+
+
+include: "rules/common.smk"
+include: "rules/floes.smk"
+include: "rules/prepare.smk"
+include: "rules/shear.smk"
+include: "rules/reduce.smk"
+include: "rules/fit.smk"
+include: "rules/figures.smk"
+
+
+rule all:
+    input:
+        final_outputs(),
+    default_target: True

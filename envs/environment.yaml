@@ -1,0 +1,23 @@
+# conda users: conda env create -f envs/environment.yaml && conda activate floerheo
+# then build the plugins and install the package: make plugins (see README).
+# Same packages and pins as envs/requirements.txt; LAMMPS comes from its wheel.
+name: floerheo
+channels:
+  - conda-forge
+dependencies:
+  - python=3.11
+  - cmake>=3.16
+  - cxx-compiler
+  - pip
+  - pip:
+      - lammps[mpi]==2025.7.22.4.0
+      - mpich==5.0.2
+      - snakemake==9.27.1
+      - numpy==2.4.6
+      - scipy==1.17.1
+      - pandas==3.1.2
+      - matplotlib==3.11.2
+      - MDAnalysis==2.11.0
+      - jsonschema==4.26.0
+      - PyYAML==6.0.4
+      - pytest==9.2.0

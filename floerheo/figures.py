@@ -1,0 +1,127 @@
+"""The figure set of spec section 7, one set per forcing version (matplotlib, PNG)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from . import fit, rheologies  # noqa: E402
+
+
+def _save(fig, path):
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(path).with_name(f".{Path(path).name}.tmp.png")
+    fig.savefig(tmp, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    tmp.replace(path)
+
+
+def _markers(ax, df, x, y, label_by="beta", xerr=None, yerr=None):
+    """Dense points filled, quasi-static points hollow; one colour per ``label_by`` value."""
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(df[label_by].nunique(), 1)))
+    for c, (val, d) in zip(colours, df.groupby(label_by)):
+        for qs, dd in d.groupby("quasi_static"):
+            ax.errorbar(dd[x], dd[y], xerr=None if xerr is None else dd[xerr], yerr=None if yerr is None else dd[yerr],
+                        fmt="o", ms=5, mfc="none" if qs else c, mec=c, ecolor=c, alpha=0.85, lw=0.8,
+                        label=f"{label_by} = {val:g}" + (" (quasi-static)" if qs else ""))
+
+
+def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    d = df[df.inertial_number > 0]
+    _markers(ax, d, "inertial_number", "mu", yerr="mu_se")
+    if len(d):
+        grid = np.logspace(np.log10(d.inertial_number.min()) - 0.3, np.log10(d.inertial_number.max()) + 0.3, 200)
+        if fit_result.get("status") == "ok":
+            args = [fit_result[k] for k in ("mu_0", "mu_inf", "I_0")]
+            lo, hi = fit.confidence_band(rheologies.mu_of_I, fit_result, grid)
+            ax.fill_between(grid, lo, hi, color="0.6", alpha=0.35, label="95 % band")
+            ax.plot(grid, rheologies.mu_of_I(grid, *args), "k-",
+                    label=r"$\mu(I)$: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g" % tuple(args))
+        ax.axhline(rheologies.hibler_vp_mu(2.0), color="tab:red", ls="--", label="Hibler VP, e = 2")
+        ax.axhline(rheologies.COLLISIONAL_MU_VPRIME_EQ_GDOT_D, color="tab:blue", ls=":",
+                   label=r"collisional (SHL87), $v'/d=\dot\gamma$")
+        coll = rheologies.collisional_mu(d.gamma_dot_per_s, d.d_a_m, d.v_fluct_rms_m_s)
+        ax.plot(d.inertial_number, coll, "x", color="tab:blue", ms=4, label="collisional (SHL87), measured $v'$")
+    ax.set_xscale("log")
+    ax.set_xlabel("inertial number $I$")
+    ax.set_ylabel(r"$\mu = \tau^c / p^c$")
+    ax.set_title(f"version {version}")
+    ax.set_ylim(bottom=min(0.0, float(np.nanmin(d.mu)) - 0.05) if len(d) else 0.0, top=1.6)
+    ax.legend(fontsize=7, loc="upper left")
+    _save(fig, path)
+
+
+def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str) -> None:
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    d = df[df.inertial_number > 0]
+    _markers(ax, d, "inertial_number", "phi", yerr="phi_se")
+    if len(d):
+        grid = np.logspace(np.log10(d.inertial_number.min()) - 0.3, np.log10(d.inertial_number.max()) + 0.3, 200)
+        for key, model, style in (("linear", rheologies.phi_linear, "k-"), ("tanh", rheologies.phi_tanh, "k--")):
+            res = fits.get(key, {})
+            if res.get("status") == "ok":
+                p = [res[k] for k in res["parameters"]]
+                lo, hi = fit.confidence_band(model, res, grid)
+                ax.fill_between(grid, lo, hi, color="0.6", alpha=0.25)
+                ax.plot(grid, model(grid, *p), style, label=res["model"])
+    ax.set_xscale("log")
+    ax.set_xlabel("inertial number $I$")
+    ax.set_ylabel(r"concentration $\phi$ (sheared region)")
+    ax.set_title(f"version {version}")
+    ax.legend(fontsize=7)
+    _save(fig, path)
+
+
+def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str) -> None:
+    pressures = sorted(df.pressure_target_Pa.unique())
+    fig, axes = plt.subplots(1, len(pressures), figsize=(4.8 * len(pressures), 4.2), squeeze=False)
+    for ax, p in zip(axes[0], pressures):
+        d = df[df.pressure_target_Pa == p]
+        _markers(ax, d, "gamma_dot_per_s", "tau_c_Pa", xerr="gamma_dot_se", yerr="tau_c_se")
+        ax.set_xscale("symlog", linthresh=max(1e-6, float(np.nanmedian(np.abs(d.gamma_dot_per_s))) / 10))
+        ax.set_xlabel(r"$\dot\gamma$ [s$^{-1}$]")
+        ax.set_ylabel(r"$\tau^c$ [Pa]")
+        ax.set_title(f"version {version}, p = {p:g} Pa (hollow: quasi-static)")
+        ax.legend(fontsize=7)
+    _save(fig, path)
+
+
+def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str) -> None:
+    fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.0))
+    for ax, x, label in ((axes[0], "d_a_m", "$d_a$ [m]"), (axes[1], "alpha", r"$\alpha$")):
+        sc = ax.scatter(df[x], df.gamma_dot_per_s, c=df.theta_deg, cmap="plasma", s=18)
+        ax.set_xlabel(label)
+        ax.set_ylabel(r"$\dot\gamma$ [s$^{-1}$]")
+        ax.set_yscale("symlog", linthresh=1e-5)
+    fig.colorbar(sc, ax=axes, label=r"$\theta$ [deg]")
+    fig.suptitle(f"shear rate against floe size distribution, version {version}")
+    _save(fig, path)
+
+
+def velocity_profiles(profiles: pd.DataFrame, path, version: str) -> None:
+    betas = sorted(profiles.beta.unique())
+    fig, axes = plt.subplots(2, len(betas), figsize=(4.2 * len(betas), 7.0), squeeze=False)
+    for j, beta in enumerate(betas):
+        d = profiles[profiles.beta == beta]
+        thetas = sorted(d.theta_deg.unique())
+        colours = plt.cm.plasma(np.linspace(0, 0.9, len(thetas)))
+        for c, th in zip(colours, thetas):
+            dd = d[d.theta_deg == th].groupby("x2_over_H", as_index=False).mean(numeric_only=True)
+            axes[0, j].plot(dd.u1_m_s, dd.x2_over_H, "-", color=c, label=rf"$\theta$={th:g}$^\circ$")
+            with np.errstate(divide="ignore", invalid="ignore"):
+                axes[1, j].plot(dd.var_u2_m2_s2 / dd.var_u1_m2_s2, dd.x2_over_H, "-", color=c)
+        axes[0, j].set_title(rf"$\beta$ = {beta:g} m, version {version}")
+        axes[0, j].set_xlabel(r"$\langle u_1 \rangle$ [m s$^{-1}$]")
+        axes[1, j].set_xlabel(r"var($u_2$) / var($u_1$)")
+        axes[1, j].set_xscale("log")
+        for ax in axes[:, j]:
+            ax.set_ylabel(r"$x_2 / H$")
+    axes[0, 0].legend(fontsize=6, ncol=2)
+    _save(fig, path)

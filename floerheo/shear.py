@@ -1,0 +1,50 @@
+"""The 'shear' stage: one LAMMPS run of the stress-controlled shear cell per run group
+(inputs/shear_wall.lmp), theta stepped inside the run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from . import config, contact
+from .lammps_run import INPUTS_DIR, run_deck
+
+
+def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
+    sh, oc, out = cfg["shear"], cfg["ocean"], cfg["output"]
+    thetas = config.theta_steps_deg(cfg)
+    return {
+        **contact.material_variables(cfg),
+        **contact.neighbor_variables(cfg, radii_m),
+        "version": group.version,
+        "pressure": group.pressure_Pa,
+        "theta_start": float(thetas[0]),
+        "theta_step": sh["theta_step_deg"],
+        "n_theta": len(thetas),
+        "spinup_time": sh["spinup_s"],
+        "window_time": sh["window_s"],
+        "frozen_fraction": sh["frozen_fraction"],
+        "top_fraction": sh["top_fraction"],
+        "frames_per_window": out["frames_per_window"],
+        "timeseries_per_window": out["timeseries_per_window"],
+        "thermo_per_step": out["thermo_per_step"],
+        "rho_w": oc["density_kg_m3"],
+        "cdw": oc["drag_coefficient"],
+        "ocean_ux": oc["velocity_m_s"][0],
+        "ocean_uy": oc["velocity_m_s"][1],
+    }
+
+
+def output_names(cfg: dict) -> list[str]:
+    n = len(config.theta_steps_deg(cfg))
+    return ["timeseries.txt", "cell.json"] + [f"{kind}_{k}.dump" for k in range(n) for kind in ("frames", "contacts")]
+
+
+def run_shear(cfg: dict, group: config.RunGroup, floes_csv: str | Path, prepared_data: str | Path,
+              out_dir: str | Path, log_path: str | Path, mpi_tasks: int = 1, mpi: str = "mpiexec") -> None:
+    radii = pd.read_csv(floes_csv).r_m.to_numpy()
+    out_dir = Path(out_dir)
+    run_deck(INPUTS_DIR / "shear_wall.lmp", {**shear_variables(cfg, group, radii), "data_in": "prepared.data"},
+             outputs={name: out_dir / name for name in output_names(cfg)}, log_path=log_path,
+             inputs={"prepared.data": prepared_data}, mpi_tasks=mpi_tasks, mpi=mpi)

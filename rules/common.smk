@@ -1,0 +1,44 @@
+# Shared helpers: the validated configuration, the run groups and the paths.
+from floerheo import config as floerheo_config
+from floerheo import shear as floerheo_shear
+
+# Validation (and defaults from the JSON schema) before any rule runs: a bad
+# field stops the workflow here with its name, value and allowed range.
+CFG = floerheo_config.validate(config)
+RESULTS = f"results/{CFG['name']}"
+GROUPS = floerheo_config.run_groups(CFG)
+VERSIONS = sorted(set(CFG["sweep"]["version"]))
+FLOE_SETS = sorted({g.floe_set for g in GROUPS})
+ENV = "../envs/environment.yaml"
+
+
+wildcard_constraints:
+    alpha=r"[0-9.eE+-]+",
+    beta=r"[0-9.eE+-]+",
+    p=r"[0-9.eE+-]+",
+    version=r"[AB]",
+
+
+GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"
+FLOE_SET = "alpha~{alpha}/beta~{beta}"
+# Files one shear run writes (theta steps are known from the config).
+SHEAR_OUTPUTS = [f"{RESULTS}/shear/{GROUP}/{name}" for name in floerheo_shear.output_names(CFG)]
+
+
+def reduced_steps():
+    return [f"{RESULTS}/reduced/{g.path}/steps.csv" for g in GROUPS]
+
+
+def reduced_profiles():
+    return [f"{RESULTS}/reduced/{g.path}/profiles.csv" for g in GROUPS]
+
+
+FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png", "gamma_dot_vs_fsd.png"]
+
+
+def final_outputs():
+    out = [f"{RESULTS}/rheology.csv"]
+    for version in VERSIONS:
+        out += [f"{RESULTS}/version~{version}/mu_I_fit.json", f"{RESULTS}/version~{version}/phi_I_fit.json"]
+        out += [f"{RESULTS}/version~{version}/{name}" for name in FIGURES]
+    return out

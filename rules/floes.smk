@@ -1,0 +1,11 @@
+rule floes:
+    """Sample the floe size distribution and place the floes without overlap."""
+    output:
+        floes=f"{RESULTS}/floes/alpha~{{alpha}}/beta~{{beta}}/floes.csv",
+        fsd=f"{RESULTS}/floes/alpha~{{alpha}}/beta~{{beta}}/fsd.json",
+    log:
+        f"{RESULTS}/logs/floes/alpha~{{alpha}}/beta~{{beta}}.log",
+    conda:
+        ENV
+    script:
+        "scripts/floes.py"

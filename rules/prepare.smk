@@ -1,0 +1,17 @@
+rule prepare:
+    """Compress the random pack to its final concentration and relax it in LAMMPS."""
+    input:
+        floes=rules.floes.output.floes,
+        fsd=rules.floes.output.fsd,
+    output:
+        data=f"{RESULTS}/prepared/alpha~{{alpha}}/beta~{{beta}}/prepared.data",
+        lammps_log=f"{RESULTS}/prepared/alpha~{{alpha}}/beta~{{beta}}/log.lammps",
+    log:
+        f"{RESULTS}/logs/prepare/alpha~{{alpha}}/beta~{{beta}}.log",
+    resources:
+        mpi="mpiexec",
+        tasks=CFG["run"]["mpi_tasks"],
+    conda:
+        ENV
+    script:
+        "scripts/prepare.py"

@@ -1,0 +1,17 @@
+rule shear:
+    """One stress-controlled shear run per run group, theta stepped inside it."""
+    input:
+        floes=rules.floes.output.floes,
+        data=rules.prepare.output.data,
+    output:
+        SHEAR_OUTPUTS,
+    log:
+        lammps=f"{RESULTS}/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/log.lammps",
+        rule=f"{RESULTS}/logs/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}.log",
+    resources:
+        mpi="mpiexec",
+        tasks=CFG["run"]["mpi_tasks"],
+    conda:
+        ENV
+    script:
+        "scripts/shear.py"
