@@ -51,13 +51,16 @@ def collect(steps_csvs, profiles_csvs, rheology_csv, profiles_csv):
     write_atomically(profiles_csv, pd.concat([pd.read_csv(p) for p in profiles_csvs]).to_csv(index=False))
 
 
-def fits(rheology_csv, version, mu_json, phi_json):
+def fits(cfg, rheology_csv, version, mu_json, phi_json):
     df = pd.read_csv(rheology_csv)
     d = df[df.version == version]
+    if not cfg["fit"]["include_quasi_static"]:
+        d = d[~d.quasi_static.astype(bool)]
     mu = fit.fit_mu_of_I(d)
     phi = fit.fit_phi_of_I(d)
     for res in (mu, phi):
         res["version"] = version
+        res["includes_quasi_static"] = cfg["fit"]["include_quasi_static"]
     write_atomically(mu_json, json.dumps(mu, indent=2))
     write_atomically(phi_json, json.dumps(phi, indent=2))
     log.info("version %s: mu(I) %s; phi(I) linear %s, tanh %s", version, mu.get("status"),

@@ -1,4 +1,5 @@
-from floerheo import stages
+from floerheo import config, stages
 
 stages.log_to(snakemake.log[0])
-stages.fits(snakemake.input.rheology, snakemake.wildcards.version, snakemake.output.mu, snakemake.output.phi)
+cfg = config.validate(snakemake.config)
+stages.fits(cfg, snakemake.input.rheology, snakemake.wildcards.version, snakemake.output.mu, snakemake.output.phi)

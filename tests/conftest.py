@@ -1,0 +1,55 @@
+"""Shared fixtures: configurations and small LAMMPS runs reused by several tests."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+
+from floerheo import config, lammps_run
+
+REPO = Path(__file__).resolve().parent.parent
+DECKS = Path(__file__).resolve().parent / "decks"
+
+
+def run_lmp(deck: Path, cwd: Path, variables: dict | None = None, mpi_tasks: int = 1) -> str:
+    """Run a test deck with the wheel's lmp; return its log text (fails the test on error)."""
+    cmd = lammps_run.command(deck, {"inputs": str(lammps_run.INPUTS_DIR), **(variables or {})}, mpi_tasks)
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    log = (cwd / "log.lammps").read_text() if (cwd / "log.lammps").exists() else ""
+    assert proc.returncode == 0, f"lmp failed:\n{proc.stdout}\n{proc.stderr}\n{log[-3000:]}"
+    return log
+
+
+@pytest.fixture(scope="session")
+def test_cfg() -> dict:
+    return config.load(REPO / ".test" / "config.yaml")
+
+
+@pytest.fixture(scope="session")
+def raw_default_cfg() -> dict:
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+@pytest.fixture(scope="session")
+def prepared_pack(tmp_path_factory, test_cfg):
+    """Floe set and prepared pack of the test config (one LAMMPS preparation per session)."""
+    from floerheo import prepare
+
+    d = tmp_path_factory.mktemp("prepared")
+    prepare.write_floe_set(test_cfg, 1.5, 10.0, d / "floes.csv", d / "fsd.json")
+    prepare.prepare_pack(test_cfg, d / "floes.csv", d / "fsd.json", d / "prepared.data", d / "log.lammps")
+    return d
+
+
+@pytest.fixture(scope="session")
+def sheared_run(tmp_path_factory, test_cfg, prepared_pack):
+    """A version-A shear run of the test config (3 theta steps)."""
+    from floerheo import shear
+
+    d = tmp_path_factory.mktemp("shear")
+    group = config.RunGroup(1.5, 10.0, 6000.0, "A")
+    shear.run_shear(test_cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", d, d / "log.lammps")
+    return d

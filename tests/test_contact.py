@@ -1,0 +1,80 @@
+"""The floe contact law against analytic binary collisions (linear spring-dashpot
+with Coulomb friction): restitution, contact duration, energy, tangential impulse."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from floerheo import config, contact
+
+from .conftest import DECKS, run_lmp
+from .lmp_dumps import column, read_custom_dump
+
+K_N = 5.0e9 * 0.5  # E h [N/m], faithful stiffness
+
+
+def _collide(tmp_path, r1, r2, e_n, b=0.0, v0=1.0, mu_g=0.7, dt_safety=0.005):
+    m1, m2 = (920 * 0.5 * np.pi * r**2 for r in (r1, r2))
+    m_eff = m1 * m2 / (m1 + m2)
+    t_c = contact.binary_contact_time_s(m_eff, K_N, e_n)
+    dt = dt_safety * contact.binary_contact_time_s(min(m1, m2) / 2, K_N)
+    n_steps = int(2.0 * t_c / dt) + int(2.0e-3 * (r1 + r2) / v0 / dt) + 50
+    run_lmp(DECKS / "two_floes.lmp", tmp_path, {"r1": r1, "r2": r2, "v0": v0, "b": b, "e_n": e_n, "mu_g": mu_g,
+                                                "dt_safety": dt_safety, "n_steps": n_steps})
+    frames = read_custom_dump(tmp_path / "state.dump")
+    cols = {name: column(frames, name)[1] for name in ("mass", "radius", "x", "y", "vx", "vy", "omegaz")}
+    steps = column(frames, "x")[0]
+    return steps * dt, cols, t_c, m_eff
+
+
+@pytest.mark.parametrize("ratio", [1, 10, 100])
+@pytest.mark.parametrize("e_n", [0.5, 0.9])
+def test_head_on_restitution_and_duration(tmp_path, ratio, e_n):
+    t, c, t_c, _ = _collide(tmp_path, 1.0, float(ratio), e_n)
+    dist = np.hypot(c["x"][:, 0] - c["x"][:, 1], c["y"][:, 0] - c["y"][:, 1])
+    touching = dist < c["radius"][0, 0] + c["radius"][0, 1]
+    assert touching.any() and not touching[-1]
+    duration = touching.sum() * (t[1] - t[0])
+    assert_allclose(duration, t_c, rtol=0.01)  # resolution: dt = t_c / 200
+    rel_before = c["vx"][0, 0] - c["vx"][0, 1]
+    rel_after = c["vx"][-1, 0] - c["vx"][-1, 1]
+    assert_allclose(-rel_after / rel_before, e_n, rtol=6e-3)
+    # Momentum is conserved exactly.
+    p = np.sum(c["mass"] * c["vx"], axis=1)
+    assert_allclose(p[-1], p[0], rtol=1e-10)
+
+
+def test_elastic_collision_conserves_energy(tmp_path):
+    t, c, _, _ = _collide(tmp_path, 1.0, 3.0, 1.0)
+    ke = 0.5 * np.sum(c["mass"] * (c["vx"] ** 2 + c["vy"] ** 2), axis=1)
+    assert_allclose(ke[-1], ke[0], rtol=1e-3)  # dt = t_c / 200
+
+
+def test_oblique_sliding_collision_tangential_impulse(tmp_path):
+    """A grazing impact slides throughout: tangential impulse = mu_g x normal impulse
+    (Coulomb cap), never more. Elastic normal law: with damping the normal force turns
+    slightly attractive just before separation while the cap uses |F_n|."""
+    mu_g = 0.3
+    t, c, _, _ = _collide(tmp_path, 2.0, 2.0, 1.0, b=0.8, mu_g=mu_g)
+    # Normal and tangent at first contact; the contact turns little in a stiff, short collision.
+    dist = np.hypot(c["x"][:, 0] - c["x"][:, 1], c["y"][:, 0] - c["y"][:, 1])
+    k = int(np.argmax(dist < 4.0))
+    n = np.array([c["x"][k, 1] - c["x"][k, 0], c["y"][k, 1] - c["y"][k, 0]])
+    n /= np.linalg.norm(n)
+    tang = np.array([-n[1], n[0]])
+    dv = np.array([c["vx"][-1, 1] - c["vx"][0, 1], c["vy"][-1, 1] - c["vy"][0, 1]])
+    j_n, j_t = c["mass"][0, 1] * dv @ n, c["mass"][0, 1] * dv @ tang
+    assert j_n > 0
+    assert abs(j_t) <= mu_g * j_n * (1 + 1e-3)
+    assert abs(j_t) / j_n == pytest.approx(mu_g, rel=0.02)
+
+
+def test_time_step_rule_matches_the_deck(tmp_path):
+    cfg = config.validate({"name": "t", "sweep": {"alpha": [1.4], "beta_m": [20], "pressure_Pa": [1], "version": ["A"]},
+                           "fsd": {"total_area_m2": 1e4}})
+    log = run_lmp(DECKS / "two_floes.lmp", tmp_path, {"r1": 1.0, "r2": 1.0, "n_steps": 1})
+    line = [ln for ln in log.splitlines() if ln.startswith("floerheo: binary contact time")][0]
+    dt_deck = float(line.split("= ")[-1].split()[0])
+    assert_allclose(dt_deck, contact.time_step_s(cfg, 1.0), rtol=1e-10)
+    # The measured contact time of the notes: 1.69 ms for r = 1 m at k_n = E h.
+    assert_allclose(contact.binary_contact_time_s(920 * 0.5 * np.pi / 2, K_N), 1.69e-3, rtol=0.01)
