@@ -15,6 +15,15 @@ if not config:
 
 
 include: "rules/common.smk"
+
+
+wildcard_constraints:
+    alpha=r"[0-9.eE+-]+",
+    beta=r"[0-9.eE+-]+",
+    p=r"[0-9.eE+-]+",
+    version=r"[AB]",
+
+
 include: "rules/floes.smk"
 include: "rules/prepare.smk"
 include: "rules/shear.smk"

@@ -48,11 +48,23 @@ def command(deck: str | Path, variables: dict, mpi_tasks: int = 1, mpi: str = "m
     return cmd
 
 
+# LAMMPS errors that have a known cause in floe runs, and what to do about them.
+_HINTS = {
+    "Fix halt condition for fix-id guard": (
+        "the run went unstable (blow-up guard of the deck: a floe moved more than 0.1 d_min in one "
+        "step, or the kinetic energy is NaN): lower numerics.dt_safety, or check the contact stiffness"),
+    "Lost atoms": "floes left the box: the integration blew up or a boundary is wrong; lower numerics.dt_safety",
+    "Unrecognized fix style 'floe/drag'": "the drag plugin is not built or not found: run `make plugins`",
+}
+
+
 def _diagnosis(log_text: str, stderr: str) -> str:
     err = [ln for ln in log_text.splitlines() if re.match(r"^(ERROR|floerheo: ERROR)", ln)]
     err += [ln for ln in stderr.splitlines() if "ERROR" in ln]
+    hints = [f"diagnosis: {hint}" for key, hint in _HINTS.items() if any(key in ln for ln in err)]
     tail = "\n".join(log_text.splitlines()[-15:])
-    return ("\n".join(dict.fromkeys(err)) or "(no ERROR line; see the log tail)") + "\n--- log tail ---\n" + tail
+    return ("\n".join(list(dict.fromkeys(err)) + hints) or "(no ERROR line; see the log tail)") + \
+        "\n--- log tail ---\n" + tail
 
 
 def run_deck(deck: str | Path, variables: dict, outputs: dict[str, str | Path], log_path: str | Path,

@@ -2,7 +2,7 @@
 from floerheo import config as floerheo_config
 from floerheo import shear as floerheo_shear
 
-# Validation (and defaults from the JSON schema) before any rule runs: a bad
+# Validation (and defaults from the JSON schema) before any job starts; a bad
 # field stops the workflow here with its name, value and allowed range.
 CFG = floerheo_config.validate(config)
 RESULTS = f"results/{CFG['name']}"
@@ -10,13 +10,6 @@ GROUPS = floerheo_config.run_groups(CFG)
 VERSIONS = sorted(set(CFG["sweep"]["version"]))
 FLOE_SETS = sorted({g.floe_set for g in GROUPS})
 ENV = "../envs/environment.yaml"
-
-
-wildcard_constraints:
-    alpha=r"[0-9.eE+-]+",
-    beta=r"[0-9.eE+-]+",
-    p=r"[0-9.eE+-]+",
-    version=r"[AB]",
 
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"

@@ -1,0 +1,47 @@
+# floerheo: `make demo` runs the small default sweep, `make test` the test suite.
+# Both set up everything first: a virtual environment with the pinned packages
+# (envs/requirements.txt), the floerheo package, and the LAMMPS plugins.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.floerheo-installed
+PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
+PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
+CORES  ?= 2
+
+.PHONY: all setup plugins demo test sweep-dry-run lint clean
+
+all: demo
+
+setup: $(STAMP) $(PLUGIN)
+
+$(STAMP): envs/requirements.txt pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r envs/requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
+# The plugin is built against the wheel's LAMMPS::lammps target; MPICH's compiler
+# wrappers come from the venv, hence the PATH.
+plugins: $(PLUGIN)
+$(PLUGIN): $(STAMP) $(PLUGIN_SOURCES)
+	PATH="$(CURDIR)/$(BIN):$$PATH" cmake -S lmp_plugins -B build/lmp_plugins \
+	  -DLAMMPS_WHEEL_DIR="$$($(BIN)/python -c 'import importlib.util as u; print(u.find_spec("lammps").submodule_search_locations[0])')"
+	PATH="$(CURDIR)/$(BIN):$$PATH" cmake --build build/lmp_plugins -j $(CORES)
+	cmake --install build/lmp_plugins
+
+demo: setup
+	$(BIN)/snakemake --profile profiles/local --cores $(CORES)
+
+test: setup
+	$(BIN)/python -m pytest -q
+
+sweep-dry-run: setup
+	$(BIN)/snakemake -n --configfile config/herman2022.yaml
+
+lint: setup
+	$(BIN)/snakemake --lint
+
+clean:
+	rm -rf build floerheo/lammps_plugins .snakemake

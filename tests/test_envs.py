@@ -1,0 +1,31 @@
+"""The conda environment lists the same packages and pins as the pip requirements."""
+
+import re
+
+import yaml
+
+from .conftest import REPO
+
+
+def _pins(lines):
+    out = {}
+    for line in lines:
+        line = line.split("#")[0].strip()
+        if line:
+            name, version = re.split(r"==", line)
+            out[name.lower()] = version
+    return out
+
+
+def test_conda_env_matches_requirements():
+    pip = _pins((REPO / "envs" / "requirements.txt").read_text().splitlines())
+    env = yaml.safe_load((REPO / "envs" / "environment.yaml").read_text())
+    conda_pip = [d for d in env["dependencies"] if isinstance(d, dict)][0]["pip"]
+    assert _pins(conda_pip) == pip
+    assert pip["lammps[mpi]"] == "2025.7.22.4.0"
+
+
+def test_requirements_are_all_pinned():
+    for line in (REPO / "envs" / "requirements.txt").read_text().splitlines():
+        line = line.split("#")[0].strip()
+        assert not line or "==" in line, line

@@ -1,0 +1,67 @@
+"""The stress-controlled shear cell: geometry, forcing, momentum balance, guards."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from floerheo import config, contact, dumps, reduce, shear
+from floerheo.lammps_run import INPUTS_DIR, LammpsError, run_deck
+
+
+def test_cell_forcing_and_time_step(sheared_run, test_cfg):
+    cell = json.loads((sheared_run / "cell.json").read_text())
+    assert_allclose(cell["F_ext_N"], 6000.0 * test_cfg["floe"]["thickness_m"] * cell["L_x1_m"], rtol=1e-12)
+    assert_allclose(cell["dt_s"], cell["dt_safety"] * cell["t_contact_s"], rtol=1e-12)
+    assert cell["n_top"] > 0 and cell["n_theta"] == 3
+    log = (sheared_run / "log.lammps").read_text()
+    assert "dt = 0.02 t_c" in log
+    assert "floe/drag" not in log.split("read_data")[1]  # version A computes no drag
+
+
+def test_layers_frozen_rigid_and_sheared(sheared_run):
+    frames = dumps.read_frames(sheared_run / "frames_2.dump")
+    first, last = frames[0], frames[-1]
+    bottom, top = first.types == 1, first.types == 3
+    assert np.all(last.vx_m_s[bottom] == 0) and np.all(last.vy_m_s[bottom] == 0)
+    # The top moves as one body without rotation: one velocity for all its floes.
+    assert np.ptp(last.vx_m_s[top]) < 1e-6 * max(1.0, abs(last.vx_m_s[top]).max())
+    assert np.all(np.abs(last.omega_rad_s[top]) < 1e-9)  # rad/s: round-off of fix rigid only
+    ts = dumps.read_timeseries(sheared_run / "timeseries.txt")
+    assert sorted(ts.theta_index.unique()) == [0, 1, 2]
+    assert ts[ts.theta_index == 2].v_top_m_s.mean() > ts[ts.theta_index == 0].v_top_m_s.mean()
+
+
+def test_reduced_momentum_balance_sigma22_holds_the_pressure(sheared_run, prepared_pack, test_cfg):
+    """Steady simple shear: sigma_22 of the sheared layer balances the top force, -F_ext/(L_x1 h)."""
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    steps, profiles = reduce.reduce_run(sheared_run, info, test_cfg)
+    assert len(steps) == 3
+    assert_allclose(steps.sigma_c_22_Pa, -6000.0, rtol=0.06)
+    assert np.all(steps.p_c_Pa > 0) and np.all((steps.phi > 0.7) & (steps.phi < 0.95))
+    # mu grows with the forcing angle; in creep it sits near tan(theta) p / p_c.
+    assert steps.mu.iloc[2] > steps.mu.iloc[1] > steps.mu.iloc[0]
+    assert np.all(steps.mu_se > 0) and np.all(np.isfinite(steps.inertial_number))
+    assert set(steps.kinetic_stress_reference) == {reduce.KINETIC_REFERENCE}
+    assert len(profiles) == 3 * test_cfg["reduce"]["profile_bins"]
+
+
+def test_blow_up_stops_the_run_with_a_diagnosis(tmp_path, test_cfg, prepared_pack):
+    radii = pd.read_csv(prepared_pack / "floes.csv").r_m
+    variables = shear.shear_variables(test_cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), radii)
+    variables.update(dt_safety=3.0, theta_start=20.0, n_theta=1)  # far beyond any stable step
+    with pytest.raises(LammpsError) as exc:
+        run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
+                 {"timeseries.txt": tmp_path / "timeseries.txt"}, tmp_path / "log.lammps",
+                 inputs={"prepared.data": prepared_pack / "prepared.data"})
+    assert "diagnosis: the run went unstable" in str(exc.value)
+    assert not (tmp_path / "timeseries.txt").exists()
+
+
+def test_time_step_is_a_fraction_of_the_smallest_contact_time(test_cfg, prepared_pack):
+    r_min = pd.read_csv(prepared_pack / "floes.csv").r_m.min()
+    dt = contact.time_step_s(test_cfg, r_min)
+    m_min = contact.disc_mass_kg(r_min, test_cfg)
+    assert_allclose(dt, 0.02 * np.pi * np.sqrt(m_min / 2 / (1e-3 * 5e9 * 0.5)))
