@@ -85,3 +85,14 @@ def test_run_group_paths_carry_parameters(raw_default_cfg):
 def test_config_files_parse_as_yaml():
     for name in ("config/config.yaml", "config/herman2022.yaml", ".test/config.yaml"):
         config.validate(yaml.safe_load((REPO / name).read_text()))
+
+
+def test_cli_validate(capsys, tmp_path):
+    from floerheo import cli
+
+    assert cli.main(["validate", str(REPO / "config" / "herman2022.yaml")]) == 0
+    assert "252 run groups x 17 theta steps" in capsys.readouterr().out
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((REPO / "config" / "config.yaml").read_text().replace("pressure_Pa: [6000]", "pressure_Pa: [-1]"))
+    assert cli.main(["validate", str(bad)]) == 2
+    assert "sweep.pressure_Pa[0] = -1 is outside the allowed range (0, inf)" in capsys.readouterr().err
