@@ -17,6 +17,8 @@ import jsonschema
 import numpy as np
 import yaml
 
+from . import contact
+
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "config.schema.json"
 
 
@@ -98,7 +100,7 @@ def validate(raw: dict) -> dict:
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
     problems = [_describe(e) for e in errors]
     if not problems:
-        problems = _cross_checks(cfg)
+        problems = _cross_checks(cfg) + contact.preflight_problems(cfg)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     return cfg

@@ -80,3 +80,33 @@ def neighbor_variables(cfg: dict, radii_m) -> dict:
         out["n_collections"] = len(bounds)
         out["collection_bounds"] = " ".join(f"{b:.8g}" for b in bounds)
     return out
+
+
+# Pre-flight limits (README, "Numerical stability"). dt beyond 0.2 t_c is refused:
+# a binary collision then loses or gains energy by tens of per cent, and dense
+# sheared packs blew up at 0.5 t_c (bench/stability). A stiffness number
+# k_n / (p h) below 100 means overlaps above ~1 % of a diameter.
+DT_SAFETY_MAX = 0.2
+STIFFNESS_NUMBER_MIN = 100.0
+
+
+def stiffness_number(cfg: dict, pressure_Pa: float) -> float:
+    """kappa = k_n / (p h): the inverse of the typical overlap / diameter of a line contact."""
+    return normal_stiffness_N_m(cfg) / (pressure_Pa * cfg["floe"]["thickness_m"])
+
+
+def preflight_problems(cfg: dict) -> list[str]:
+    """Numerical settings that must not run, each with the limit it breaks."""
+    problems = []
+    s = cfg["numerics"]["dt_safety"]
+    if s > DT_SAFETY_MAX:
+        problems.append(f"numerics.dt_safety = {s} exceeds the stability limit {DT_SAFETY_MAX} "
+                        f"(dt must stay below {DT_SAFETY_MAX} of the binary contact time of the smallest floes)")
+    for p in cfg["sweep"]["pressure_Pa"]:
+        kappa = stiffness_number(cfg, p)
+        if kappa < STIFFNESS_NUMBER_MIN:
+            problems.append(f"stiffness number k_n/(p h) = {kappa:.3g} at sweep.pressure_Pa = {p:g} is below "
+                            f"{STIFFNESS_NUMBER_MIN:g}: overlaps would exceed ~1 % of a diameter; raise "
+                            f"numerics.stiffness_scale (now {cfg['numerics']['stiffness_scale']:g}) to at least "
+                            f"{STIFFNESS_NUMBER_MIN * p / cfg['floe']['youngs_modulus_Pa']:.3g}")
+    return problems

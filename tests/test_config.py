@@ -96,3 +96,14 @@ def test_cli_validate(capsys, tmp_path):
     bad.write_text((REPO / "config" / "config.yaml").read_text().replace("pressure_Pa: [6000]", "pressure_Pa: [-1]"))
     assert cli.main(["validate", str(bad)]) == 2
     assert "sweep.pressure_Pa[0] = -1 is outside the allowed range (0, inf)" in capsys.readouterr().err
+
+
+def test_preflight_refuses_a_too_large_time_step(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("numerics", "dt_safety"), 0.3)
+    assert "numerics.dt_safety = 0.3 exceeds the stability limit 0.2" in msg
+
+
+def test_preflight_refuses_a_too_soft_contact(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("numerics", "stiffness_scale"), 1e-5)
+    assert "stiffness number k_n/(p h) = 8.33 at sweep.pressure_Pa = 6000 is below 100" in msg
+    assert "to at least 0.00012" in msg

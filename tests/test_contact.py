@@ -18,7 +18,7 @@ def _collide(tmp_path, r1, r2, e_n, b=0.0, v0=1.0, mu_g=0.7, dt_safety=0.005):
     m_eff = m1 * m2 / (m1 + m2)
     t_c = contact.binary_contact_time_s(m_eff, K_N, e_n)
     dt = dt_safety * contact.binary_contact_time_s(min(m1, m2) / 2, K_N)
-    n_steps = int(2.0 * t_c / dt) + int(2.0e-3 * (r1 + r2) / v0 / dt) + 50
+    n_steps = int(2.0 * t_c / dt) + int(2.0e-3 * r1 / v0 / dt) + 50
     run_lmp(DECKS / "two_floes.lmp", tmp_path, {"r1": r1, "r2": r2, "v0": v0, "b": b, "e_n": e_n, "mu_g": mu_g,
                                                 "dt_safety": dt_safety, "n_steps": n_steps})
     frames = read_custom_dump(tmp_path / "state.dump")
@@ -27,7 +27,7 @@ def _collide(tmp_path, r1, r2, e_n, b=0.0, v0=1.0, mu_g=0.7, dt_safety=0.005):
     return steps * dt, cols, t_c, m_eff
 
 
-@pytest.mark.parametrize("ratio", [1, 10, 100])
+@pytest.mark.parametrize("ratio", [1, 10, 100, 1000])
 @pytest.mark.parametrize("e_n", [0.5, 0.9])
 def test_head_on_restitution_and_duration(tmp_path, ratio, e_n):
     t, c, t_c, _ = _collide(tmp_path, 1.0, float(ratio), e_n)
@@ -50,15 +50,16 @@ def test_elastic_collision_conserves_energy(tmp_path):
     assert_allclose(ke[-1], ke[0], rtol=1e-3)  # dt = t_c / 200
 
 
-def test_oblique_sliding_collision_tangential_impulse(tmp_path):
+@pytest.mark.parametrize("ratio", [1, 10, 1000])
+def test_oblique_sliding_collision_tangential_impulse(tmp_path, ratio):
     """A grazing impact slides throughout: tangential impulse = mu_g x normal impulse
     (Coulomb cap), never more. Elastic normal law: with damping the normal force turns
     slightly attractive just before separation while the cap uses |F_n|."""
     mu_g = 0.3
-    t, c, _, _ = _collide(tmp_path, 2.0, 2.0, 1.0, b=0.8, mu_g=mu_g)
+    t, c, _, _ = _collide(tmp_path, 2.0, 2.0 * ratio, 1.0, b=0.8, mu_g=mu_g)
     # Normal and tangent at first contact; the contact turns little in a stiff, short collision.
     dist = np.hypot(c["x"][:, 0] - c["x"][:, 1], c["y"][:, 0] - c["y"][:, 1])
-    k = int(np.argmax(dist < 4.0))
+    k = int(np.argmax(dist < c["radius"][0].sum()))
     n = np.array([c["x"][k, 1] - c["x"][k, 0], c["y"][k, 1] - c["y"][k, 0]])
     n /= np.linalg.norm(n)
     tang = np.array([-n[1], n[0]])

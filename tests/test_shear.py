@@ -51,7 +51,8 @@ def test_reduced_momentum_balance_sigma22_holds_the_pressure(sheared_run, prepar
 def test_blow_up_stops_the_run_with_a_diagnosis(tmp_path, test_cfg, prepared_pack):
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m
     variables = shear.shear_variables(test_cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), radii)
-    variables.update(dt_safety=3.0, theta_start=20.0, n_theta=1)  # far beyond any stable step
+    # Far beyond any stable step; the deck's pre-flight limit is lifted to let it blow up.
+    variables.update(dt_safety=3.0, dt_safety_max=10.0, theta_start=20.0, n_theta=1)
     with pytest.raises(LammpsError) as exc:
         run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
                  {"timeseries.txt": tmp_path / "timeseries.txt"}, tmp_path / "log.lammps",
@@ -65,3 +66,15 @@ def test_time_step_is_a_fraction_of_the_smallest_contact_time(test_cfg, prepared
     dt = contact.time_step_s(test_cfg, r_min)
     m_min = contact.disc_mass_kg(r_min, test_cfg)
     assert_allclose(dt, 0.02 * np.pi * np.sqrt(m_min / 2 / (1e-3 * 5e9 * 0.5)))
+
+
+def test_deck_refuses_a_too_large_time_step_before_running(tmp_path, test_cfg, prepared_pack):
+    radii = pd.read_csv(prepared_pack / "floes.csv").r_m
+    variables = shear.shear_variables(test_cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), radii)
+    variables.update(dt_safety=0.5)
+    with pytest.raises(LammpsError) as exc:
+        run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
+                 {"timeseries.txt": tmp_path / "timeseries.txt"}, tmp_path / "log.lammps",
+                 inputs={"prepared.data": prepared_pack / "prepared.data"})
+    assert "dt_safety = 0.5 exceeds the stability limit 0.2" in str(exc.value)
+    assert "theta step 0" not in (tmp_path / "log.lammps.failed").read_text()  # refused before any step
