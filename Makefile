@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test sweep-dry-run lint clean
+.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput
 
 all: demo
 
@@ -42,6 +42,22 @@ sweep-dry-run: setup
 
 lint: setup
 	$(BIN)/snakemake --lint
+
+# Benchmarks (long; not part of the tests). Each rewrites bench/<name>/README.md.
+bench: bench-throughput bench-skip bench-stability bench-accuracy
+
+bench-accuracy: setup
+	$(BIN)/python bench/accuracy/run.py --replicas 2 --jobs $(CORES)
+	$(BIN)/python bench/accuracy/report.py
+
+bench-stability: setup
+	$(BIN)/python bench/stability/run.py
+
+bench-skip: setup
+	$(BIN)/python bench/skip/run.py
+
+bench-throughput: setup
+	$(BIN)/python bench/throughput/run.py
 
 clean:
 	rm -rf build floerheo/lammps_plugins .snakemake

@@ -1,8 +1,10 @@
 # The full published sweep (spec section 9): 6 alpha x 7 beta x 3 pressures x
 # 2 versions = 252 run groups of 17 theta steps, at faithful stiffness and sizes.
-# HPC work: run it with the SLURM profile (README). Averaging lengths are this
-# project's choice (the published study does not state them).
+# HPC work: run it with the SLURM profile (README). fidelity: paper is the faithful
+# contact (k_n = E h), dt = 0.02 t_c, spin-up 500 s and window 1000 s per theta step
+# (averaging lengths are this project's choice: the published study does not state them).
 name: herman2022
+fidelity: paper
 description: full published sweep, Herman (2022) MIZ granular shear
 sweep:
   alpha: [1.0, 1.2, 1.4, 1.6, 1.8, 2.0]
@@ -15,9 +17,6 @@ fsd:
   d_min_m: 2.0
   d_max_box_fraction: 0.6
   seed: 20220101
-numerics:
-  stiffness_scale: 1.0
-  dt_safety: 0.02
 preparation:
   concentration_initial: 0.85
   concentration_final: 0.90
@@ -26,7 +25,5 @@ shear:
   theta_start_deg: 0
   theta_stop_deg: 24
   theta_step_deg: 1.5
-  spinup_s: 500
-  window_s: 1000
 run:
   mpi_tasks: 8

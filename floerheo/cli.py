@@ -23,9 +23,11 @@ def _validate(args) -> int:
           f"({thetas[0]:g} to {thetas[-1]:g} deg); results in results/{cfg['name']}/")
     r_min = (cfg["fsd"]["d_min_m"] if cfg["fsd"]["kind"] == "tapered_power_law"
              else fsd.UniformDiameter(cfg["fsd"]["uniform_d0_m"]).r_min_m * 2) / 2
-    dt = contact.time_step_s(cfg, r_min)
-    print(f"k_n = {contact.normal_stiffness_N_m(cfg):.4g} N/m, dt = {cfg['numerics']['dt_safety']} t_c = {dt:.4g} s "
-          f"for the smallest floes (r = {r_min:g} m)")
+    for p in cfg["sweep"]["pressure_Pa"]:
+        dt = contact.time_step_s(cfg, r_min, p)
+        print(f"p = {p:g} Pa: k_n = {contact.normal_stiffness_N_m(cfg, p):.4g} N/m "
+              f"(stiffness number {contact.stiffness_number(cfg, p):.3g}), dt = {cfg['numerics']['dt_safety']} t_c "
+              f"= {dt:.4g} s for the smallest floes (r = {r_min:g} m)")
     return 0
 
 

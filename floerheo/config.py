@@ -17,7 +17,7 @@ import jsonschema
 import numpy as np
 import yaml
 
-from . import contact
+from . import contact, fidelity
 
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "config.schema.json"
 
@@ -94,7 +94,7 @@ def validate(raw: dict) -> dict:
     if not isinstance(raw, dict):
         raise ConfigError(f"configuration must be a mapping, got {type(raw).__name__}")
     schema = load_schema()
-    cfg = copy.deepcopy(raw)
+    cfg = fidelity.apply(raw)
     _fill_defaults(cfg, schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))

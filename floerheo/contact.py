@@ -9,14 +9,25 @@ from __future__ import annotations
 import numpy as np
 
 
-def normal_stiffness_N_m(cfg: dict) -> float:
+def stiffness_scale(cfg: dict, pressure_Pa: float | None = None) -> float:
+    """k_n / (E h) of a run at ``pressure_Pa``: from numerics.stiffness_number when set
+    (k_n = kappa p h, never stiffer than E h), else numerics.stiffness_scale.
+    Without a pressure, the sweep's smallest (the softest contact, the longest dt)."""
+    kappa = cfg["numerics"].get("stiffness_number")
+    if kappa is None:
+        return cfg["numerics"]["stiffness_scale"]
+    p = min(cfg["sweep"]["pressure_Pa"]) if pressure_Pa is None else pressure_Pa
+    return min(1.0, kappa * p / cfg["floe"]["youngs_modulus_Pa"])
+
+
+def normal_stiffness_N_m(cfg: dict, pressure_Pa: float | None = None) -> float:
     """k_n = stiffness_scale * E * h for the line contact of two disc edges [N/m]."""
-    return cfg["numerics"]["stiffness_scale"] * cfg["floe"]["youngs_modulus_Pa"] * cfg["floe"]["thickness_m"]
+    return stiffness_scale(cfg, pressure_Pa) * cfg["floe"]["youngs_modulus_Pa"] * cfg["floe"]["thickness_m"]
 
 
-def tangential_stiffness_N_m(cfg: dict) -> float:
+def tangential_stiffness_N_m(cfg: dict, pressure_Pa: float | None = None) -> float:
     nu = cfg["floe"]["poisson_ratio"]
-    return normal_stiffness_N_m(cfg) * 2 * (1 - nu**2) / ((2 - nu) * (1 + nu))
+    return normal_stiffness_N_m(cfg, pressure_Pa) * 2 * (1 - nu**2) / ((2 - nu) * (1 + nu))
 
 
 def disc_mass_kg(radius_m, cfg: dict):
@@ -36,10 +47,10 @@ def binary_contact_time_s(m_eff_kg: float, k_n_N_m: float, restitution: float | 
     return float(np.sqrt(np.pi**2 + np.log(restitution) ** 2) / omega0)
 
 
-def time_step_s(cfg: dict, r_min_m: float) -> float:
+def time_step_s(cfg: dict, r_min_m: float, pressure_Pa: float | None = None) -> float:
     """dt = dt_safety * t_c of two floes of the smallest radius (as inputs/include/timestep.lmp)."""
     m_min = float(disc_mass_kg(r_min_m, cfg))
-    return cfg["numerics"]["dt_safety"] * binary_contact_time_s(m_min / 2, normal_stiffness_N_m(cfg))
+    return cfg["numerics"]["dt_safety"] * binary_contact_time_s(m_min / 2, normal_stiffness_N_m(cfg, pressure_Pa))
 
 
 def collection_bounds_m(d_min_m: float, d_max_m: float) -> list[float]:
@@ -54,8 +65,8 @@ def collection_bounds_m(d_min_m: float, d_max_m: float) -> list[float]:
     return bounds
 
 
-def material_variables(cfg: dict) -> dict:
-    """-var values of inputs/include/floe_params.lmp."""
+def material_variables(cfg: dict, pressure_Pa: float | None = None) -> dict:
+    """-var values of inputs/include/floe_params.lmp (the contact stiffness of a run at ``pressure_Pa``)."""
     fl, nm = cfg["floe"], cfg["numerics"]
     return {
         "h": fl["thickness_m"],
@@ -65,7 +76,7 @@ def material_variables(cfg: dict) -> dict:
         "mu_g": fl["friction"],
         "e_n": fl["restitution"],
         "x_gamma_t": fl["tangential_damping_ratio"],
-        "stiffness_scale": nm["stiffness_scale"],
+        "stiffness_scale": stiffness_scale(cfg, pressure_Pa),
         "dt_safety": nm["dt_safety"],
     }
 
@@ -92,7 +103,7 @@ STIFFNESS_NUMBER_MIN = 100.0
 
 def stiffness_number(cfg: dict, pressure_Pa: float) -> float:
     """kappa = k_n / (p h): the inverse of the typical overlap / diameter of a line contact."""
-    return normal_stiffness_N_m(cfg) / (pressure_Pa * cfg["floe"]["thickness_m"])
+    return normal_stiffness_N_m(cfg, pressure_Pa) / (pressure_Pa * cfg["floe"]["thickness_m"])
 
 
 def preflight_problems(cfg: dict) -> list[str]:
@@ -107,6 +118,6 @@ def preflight_problems(cfg: dict) -> list[str]:
         if kappa < STIFFNESS_NUMBER_MIN:
             problems.append(f"stiffness number k_n/(p h) = {kappa:.3g} at sweep.pressure_Pa = {p:g} is below "
                             f"{STIFFNESS_NUMBER_MIN:g}: overlaps would exceed ~1 % of a diameter; raise "
-                            f"numerics.stiffness_scale (now {cfg['numerics']['stiffness_scale']:g}) to at least "
+                            f"numerics.stiffness_scale (now {stiffness_scale(cfg, p):g}) to at least "
                             f"{STIFFNESS_NUMBER_MIN * p / cfg['floe']['youngs_modulus_Pa']:.3g}")
     return problems

@@ -67,14 +67,16 @@ def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
     n_mid = int(mid.sum())
     for k, fr in enumerate(frames):
         area = cell["L_x1_m"] * thick[k]
-        c = contacts.get(fr.step)
-        if c is None:
-            raise ValueError(f"no contact frame at step {fr.step}")
-        sig_c = stress.contact_stress(c, area, stress.contact_weights(c)) / h
+        if contacts is not None:
+            c = contacts.get(fr.step)
+            if c is None:
+                raise ValueError(f"no contact frame at step {fr.step}")
+            sig_c = stress.contact_stress(c, area, stress.contact_weights(c)) / h
+        else:
+            sig_c = np.full((2, 2), np.nan)  # from the time series instead (reduce_run)
         sl = slice(k * n_mid, (k + 1) * n_mid)
         sig_k = stress.kinetic_stress(mass[mid], dvx[sl], dvy[sl], area) / h
         sig_r = stress.rotational_stress(inertia[mid], fr.omega_rad_s[mid], area) / h
-        sig_t = sig_c + sig_k + sig_r
         rows.append({
             "step": fr.step, "area_m2": area,
             "p_c_Pa": stress.pressure(sig_c), "tau_c_Pa": stress.shear_stress(sig_c),
@@ -82,11 +84,23 @@ def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
             "tau_c_antisym_Pa": 0.5 * (sig_c[0, 1] - sig_c[1, 0]),
             "p_k_Pa": stress.pressure(sig_k), "tau_k_Pa": stress.shear_stress(sig_k),
             "p_rot_Pa": stress.pressure(sig_r),
-            "p_t_Pa": stress.pressure(sig_t), "tau_t_Pa": stress.shear_stress(sig_t),
             "phi": np.sum(np.pi * fr.radius_m[mid] ** 2) / area,
             "v_fluct_rms_m_s": float(np.sqrt(np.mean(dvx[sl] ** 2 + dvy[sl] ** 2))),
         })
     return pd.DataFrame(rows), profile
+
+
+def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
+    """Contact stress of the sheared layer from the time series' summed stress/atom [Pa].
+
+    LAMMPS stores S_xy = -(1/2) sum r_x f_y only, so the shear stress here is
+    sigma_21 = sum f_2 l_1 / V, which differs from the spec's sigma_12 by twice
+    the antisymmetric part (below 1 % of tau^c in the default sweep, see
+    tau_c_antisym_Pa of a run with contact frames)."""
+    thick = cell["y_top_m"] - cell["y_frozen_m"] + win.L_x2_m.to_numpy() - cell["L_x2_0_m"]
+    area = cell["L_x1_m"] * thick
+    s11, s22, s21 = (win[c].to_numpy() / area / h for c in ("S_xx_Nm", "S_yy_Nm", "S_xy_Nm"))
+    return pd.DataFrame({"p_c_Pa": -(s11 + s22) / 2, "tau_c_Pa": s21, "sigma_c_11_Pa": s11, "sigma_c_22_Pa": s22})
 
 
 def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):
@@ -99,13 +113,16 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):
     out, profiles = [], []
     for k in range(int(cell["n_theta"])):
         frames = dumps.read_frames(shear_dir / f"frames_{k}.dump")
-        contacts = dumps.read_contacts(shear_dir / f"contacts_{k}.dump")
+        contact_file = shear_dir / f"contacts_{k}.dump"
+        contacts = dumps.read_contacts(contact_file) if contact_file.exists() else None
         series, profile = reduce_window(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"])
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
+        # Contact stress: from the contact frames when written, else the layer's summed stress/atom.
+        cstress = series if contacts is not None else layer_stress_series(win, cell, cfg["floe"]["thickness_m"])
         v_top, L_x2 = win.v_top_m_s.to_numpy(), win.L_x2_m.to_numpy()
         gamma_dot = v_top.mean() / L_x2.mean()
         se_gamma = blocking.block_standard_error(v_top) / L_x2.mean()
-        p_c, tau_c = series.p_c_Pa.to_numpy(), series.tau_c_Pa.to_numpy()
+        p_c, tau_c = cstress.p_c_Pa.to_numpy(), cstress.tau_c_Pa.to_numpy()
         p_mean = p_c.mean()
         mu = tau_c.mean() / p_mean
         inertial = d_a * gamma_dot * np.sqrt(rho / p_mean) if p_mean > 0 else np.nan
@@ -122,12 +139,15 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):
             "p_c_Pa": float(p_mean), "p_c_se": se_p,
             "tau_c_Pa": float(tau_c.mean()), "tau_c_se": blocking.block_standard_error(tau_c),
             "tau_c_antisym_Pa": float(series.tau_c_antisym_Pa.mean()),
-            "sigma_c_11_Pa": float(series.sigma_c_11_Pa.mean()), "sigma_c_22_Pa": float(series.sigma_c_22_Pa.mean()),
+            "sigma_c_11_Pa": float(cstress.sigma_c_11_Pa.mean()), "sigma_c_22_Pa": float(cstress.sigma_c_22_Pa.mean()),
             "p_k_Pa": float(series.p_k_Pa.mean()), "tau_k_Pa": float(series.tau_k_Pa.mean()),
             "p_rot_Pa": float(series.p_rot_Pa.mean()),
-            "p_t_Pa": float(series.p_t_Pa.mean()), "tau_t_Pa": float(series.tau_t_Pa.mean()),
+            "p_t_Pa": float(p_mean + series.p_k_Pa.mean() + series.p_rot_Pa.mean()),
+            "tau_t_Pa": float(tau_c.mean() + series.tau_k_Pa.mean()),
             "mu": float(mu), "mu_se": blocking.ratio_standard_error(tau_c, p_c),
-            "mu_t": float(series.tau_t_Pa.mean() / series.p_t_Pa.mean()),
+            "mu_t": float((tau_c.mean() + series.tau_k_Pa.mean())
+                          / (p_mean + series.p_k_Pa.mean() + series.p_rot_Pa.mean())),
+            "contact_stress_source": "contact frames" if contacts is not None else "summed stress/atom time series",
             "inertial_number": float(inertial), "inertial_number_se": float(se_inertial),
             "phi": float(series.phi.mean()), "phi_se": blocking.block_standard_error(series.phi.to_numpy()),
             "v_fluct_rms_m_s": float(series.v_fluct_rms_m_s.mean()),

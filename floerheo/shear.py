@@ -15,7 +15,7 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
     sh, oc, out = cfg["shear"], cfg["ocean"], cfg["output"]
     thetas = config.theta_steps_deg(cfg)
     return {
-        **contact.material_variables(cfg),
+        **contact.material_variables(cfg, group.pressure_Pa),
         **contact.neighbor_variables(cfg, radii_m),
         "version": group.version,
         "pressure": group.pressure_Pa,
@@ -29,6 +29,7 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
         "frames_per_window": out["frames_per_window"],
         "timeseries_per_window": out["timeseries_per_window"],
         "thermo_per_step": out["thermo_per_step"],
+        "dump_contacts": int(out["contact_frames"]),
         "rho_w": oc["density_kg_m3"],
         "cdw": oc["drag_coefficient"],
         "ocean_ux": oc["velocity_m_s"][0],
@@ -38,7 +39,8 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
 
 def output_names(cfg: dict) -> list[str]:
     n = len(config.theta_steps_deg(cfg))
-    return ["timeseries.txt", "cell.json"] + [f"{kind}_{k}.dump" for k in range(n) for kind in ("frames", "contacts")]
+    kinds = ("frames", "contacts") if cfg["output"]["contact_frames"] else ("frames",)
+    return ["timeseries.txt", "cell.json"] + [f"{kind}_{k}.dump" for k in range(n) for kind in kinds]
 
 
 def run_shear(cfg: dict, group: config.RunGroup, floes_csv: str | Path, prepared_data: str | Path,

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import config, figures, fit, prepare, reduce, shear
+from . import config, contact, figures, fit, prepare, reduce, shear
 from .lammps_run import write_atomically
 
 log = logging.getLogger("floerheo")
@@ -37,7 +37,8 @@ def reduce_group(cfg, group, shear_dir, fsd_json, steps_csv, profiles_csv):
     meta = {"alpha": group.alpha, "beta": group.beta_m, "pressure_target_Pa": group.pressure_Pa,
             "version": group.version, "n_floes": info["n_floes"],
             "d_a_m": info["d_a_closed_form_m"] or info["d_a_sample_m"], "d_a_sample_m": info["d_a_sample_m"],
-            "size_span": info["size_span"], "stiffness_scale": cfg["numerics"]["stiffness_scale"],
+            "size_span": info["size_span"], "stiffness_scale": contact.stiffness_scale(cfg, group.pressure_Pa),
+            "stiffness_number": contact.stiffness_number(cfg, group.pressure_Pa),
             "dt_safety": cfg["numerics"]["dt_safety"]}
     for frame in (steps, profiles):
         for k, (name, value) in enumerate(meta.items()):

@@ -72,7 +72,7 @@ def test_all_problems_reported_at_once(raw_default_cfg):
 
 
 def test_cross_field_rules(raw_default_cfg):
-    assert "must be >= shear.theta_start_deg" in _bad(raw_default_cfg, ("shear", "theta_start_deg"), 30)
+    assert "must be >= shear.theta_start_deg" in _bad(raw_default_cfg, ("shear", "theta_start_deg"), 45)
     assert "the pack is compressed" in _bad(raw_default_cfg, ("preparation", "concentration_initial"), 0.9)
 
 

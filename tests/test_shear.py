@@ -78,3 +78,23 @@ def test_deck_refuses_a_too_large_time_step_before_running(tmp_path, test_cfg, p
                  inputs={"prepared.data": prepared_pack / "prepared.data"})
     assert "dt_safety = 0.5 exceeds the stability limit 0.2" in str(exc.value)
     assert "theta step 0" not in (tmp_path / "log.lammps.failed").read_text()  # refused before any step
+
+
+def test_contact_stress_without_contact_frames_matches(sheared_run, prepared_pack, test_cfg, tmp_path):
+    """With contact frames off, the summed stress/atom time series gives the same p^c
+    (to sampling: many more samples) and tau^c = sigma_21 (the antisymmetric part apart)."""
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    with_contacts, _ = reduce.reduce_run(sheared_run, info, test_cfg)
+    # Same run, contact frames hidden: the reduction falls back on the time series.
+    lean = tmp_path / "lean"
+    lean.mkdir()
+    for f in sheared_run.iterdir():
+        if not f.name.startswith("contacts_"):
+            (lean / f.name).symlink_to(f)
+    without, _ = reduce.reduce_run(lean, info, test_cfg)
+    assert set(without.contact_stress_source) == {"summed stress/atom time series"}
+    assert_allclose(without.p_c_Pa, with_contacts.p_c_Pa, rtol=0.05)
+    assert_allclose(without.sigma_c_22_Pa, -6000.0, rtol=0.06)
+    tau_scale = np.abs(with_contacts.tau_c_Pa).max()
+    assert_allclose(without.tau_c_Pa, with_contacts.tau_c_Pa - 2 * with_contacts.tau_c_antisym_Pa,
+                    atol=0.05 * tau_scale)

@@ -1,0 +1,118 @@
+"""Accuracy against cost of the speed knobs (contact stiffness, time-step safety
+factor, averaging window, size cut-off, system size).
+
+Each run is one shear run of the default config's largest floe set (alpha 1.8,
+beta 20 m) at p = 6 kPa, version A, through three theta steps that span the
+regimes of the cell: 18 deg (creep), 21 deg (intermittent, dense), 24 deg
+(flowing). Every setting is run on independent floe placements (replicas); the
+reference is the stiffest, smallest-step, longest setting that fits this
+machine. Results go to work/runs.csv; report.py turns them into README.md.
+
+    .venv/bin/python bench/accuracy/run.py [--replicas 2] [--jobs 2]    (make bench-accuracy)
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from common import loop_times, make_cfg, prepared, timed_shear  # noqa: E402
+
+from floerheo import config, fidelity, reduce  # noqa: E402
+
+WORK = HERE / "work"
+ALPHA, BETA, PRESSURE = 1.8, 20.0, 6000.0
+THETA = {"theta_start_deg": 18.0, "theta_stop_deg": 24.0, "theta_step_deg": 3.0}
+
+REFERENCE = {"numerics": {"stiffness_scale": 1e-2, "stiffness_number": None, "dt_safety": 0.01},
+             "shear": {"spinup_s": 100.0, "window_s": 600.0}}
+
+# One knob at a time away from the reference, plus the candidate fidelity levels.
+VARIANTS = {
+    "reference": {},
+    "stiffness 1e-3": {"numerics": {"stiffness_scale": 1e-3}},
+    "stiffness 3e-4": {"numerics": {"stiffness_scale": 3e-4}},
+    "dt 0.02 t_c": {"numerics": {"dt_safety": 0.02}},
+    "dt 0.05 t_c": {"numerics": {"dt_safety": 0.05}},
+    "dt 0.1 t_c": {"numerics": {"dt_safety": 0.1}},
+    "window 300 s": {"shear": {"window_s": 300.0}},
+    "window 150 s": {"shear": {"window_s": 150.0}},
+    "d_min 10 m": {"fsd": {"d_min_m": 10.0}},
+    "S_tot 250^2 m^2": {"fsd": {"total_area_m2": 250.0**2}},
+    # The fidelity levels, exactly as floerheo/fidelity.py defines them.
+    "quick": fidelity.LEVELS["quick"],
+    "standard": fidelity.LEVELS["standard"],
+}
+
+
+def _merge(*dicts):
+    out: dict = {}
+    for d in dicts:
+        for section, values in d.items():
+            out.setdefault(section, {}).update(values)
+    return out
+
+
+SWEEP = {"alpha": [ALPHA], "beta_m": [BETA], "pressure_Pa": [PRESSURE], "version": ["A"]}
+
+
+def variant_cfg(name: str, replica: int) -> dict:
+    sections = _merge(REFERENCE, {"shear": THETA}, VARIANTS[name], {"fsd": {"seed": 1000 + replica}})
+    return make_cfg(sweep=SWEEP, **sections)
+
+
+def pack_for(cfg: dict) -> Path:
+    """Packs depend on the floe set only: one per (fsd settings, seed), prepared with the default numerics."""
+    key = hashlib.sha1(json.dumps(cfg["fsd"], sort_keys=True).encode()).hexdigest()[:10]
+    # c = 0.83: the narrower sets (d_min 10 m, small S_tot) jam near the default's 0.85.
+    prep = {"concentration_initial": 0.78, "concentration_final": 0.83}
+    return prepared(make_cfg(sweep=SWEEP, fsd=cfg["fsd"], preparation=prep), ALPHA, BETA, WORK / "packs" / key)
+
+
+def run_one(name: str, replica: int) -> list[dict]:
+    cfg = variant_cfg(name, replica)
+    pack = pack_for(cfg)
+    out = WORK / "runs" / name.replace(" ", "_").replace("^", "") / f"replica{replica}"
+    group = config.RunGroup(ALPHA, BETA, PRESSURE, "A")
+    run = timed_shear(cfg, pack, out, group)
+    steps, _ = reduce.reduce_run(out, json.loads((pack / "fsd.json").read_text()), cfg)
+    cpu_s = sum(t for t, _, _ in loop_times(run["log"]))
+    rows = []
+    for _, r in steps.iterrows():
+        rows.append({"variant": name, "replica": replica, "theta_deg": r.theta_deg, "cpu_s": cpu_s,
+                     "n_floes": json.loads((pack / "fsd.json").read_text())["n_floes"],
+                     **{k: r[k] for k in ("mu", "mu_se", "p_c_Pa", "p_c_se", "gamma_dot_per_s", "gamma_dot_se",
+                                          "phi", "phi_se", "inertial_number", "quasi_static")}})
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--replicas", type=int, default=2)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--variants", nargs="*", default=list(VARIANTS))
+    args = ap.parse_args()
+    WORK.mkdir(parents=True, exist_ok=True)
+    # Packs first, each once (runs share them), then the shear runs in parallel.
+    for rep in range(args.replicas):
+        for name in args.variants:
+            pack_for(variant_cfg(name, rep))
+    tasks = [(name, rep) for rep in range(args.replicas) for name in args.variants]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        results = list(pool.map(run_one, *zip(*tasks)))
+    df = pd.DataFrame([row for rows in results for row in rows])
+    df.to_csv(WORK / "runs.csv", index=False)
+    print(df.groupby(["variant", "theta_deg"])[["mu", "p_c_Pa", "gamma_dot_per_s", "phi", "cpu_s"]].mean())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,61 @@
+"""Helpers shared by the benchmarks: configs, prepared packs, timed shear runs."""
+
+from __future__ import annotations
+
+import copy
+import json
+import re
+import time
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from floerheo import config, prepare, shear
+from floerheo.lammps_run import INPUTS_DIR, run_deck
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def default_raw() -> dict:
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+def make_cfg(base: dict | None = None, **sections) -> dict:
+    """Validated config from the default one with sections updated, e.g. fsd={"d_min_m": 4}."""
+    raw = copy.deepcopy(base or default_raw())
+    for section, values in sections.items():
+        if isinstance(values, dict):
+            raw.setdefault(section, {}).update(values)
+        else:
+            raw[section] = values
+    return config.validate(raw)
+
+
+def prepared(cfg: dict, alpha: float, beta: float, work: Path) -> Path:
+    """Floe set and prepared pack in ``work`` (reused when already there)."""
+    work.mkdir(parents=True, exist_ok=True)
+    if not (work / "prepared.data").exists():
+        prepare.write_floe_set(cfg, alpha, beta, work / "floes.csv", work / "fsd.json")
+        prepare.prepare_pack(cfg, work / "floes.csv", work / "fsd.json", work / "prepared.data", work / "log.lammps")
+    return work
+
+
+def loop_times(log_text: str) -> list[tuple[float, int, int]]:
+    """(seconds, steps, atoms) of every 'Loop time' line of a LAMMPS log."""
+    return [(float(m.group(1)), int(m.group(3)), int(m.group(4)))
+            for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log_text)]
+
+
+def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra: dict | None = None,
+                mpi_tasks: int = 1) -> dict:
+    """Run the shear deck once; return its log, outputs and wall time."""
+    out.mkdir(parents=True, exist_ok=True)
+    radii = pd.read_csv(pack / "floes.csv").r_m
+    variables = {**shear.shear_variables(cfg, group, radii), **(extra or {}), "data_in": "prepared.data"}
+    t0 = time.perf_counter()
+    names = shear.output_names(cfg) if "n_theta" not in (extra or {}) else ["timeseries.txt", "cell.json"]
+    run = run_deck(INPUTS_DIR / "shear_wall.lmp", variables, {n: out / n for n in names},
+                   out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
+    return {"log": run.log_text, "wall_s": time.perf_counter() - t0,
+            "cell": json.loads((out / "cell.json").read_text())}

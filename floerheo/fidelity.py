@@ -1,0 +1,38 @@
+"""Named fidelity levels: sets of speed knobs with a measured price (bench/accuracy/README.md).
+
+A config picks one with ``fidelity: quick | standard | paper``; any knob the config
+sets itself wins over the level's value. The knobs are dimensionless so that a
+level carries to other pressures and floe sizes:
+  numerics.stiffness_number  k_n / (p h) (null: the faithful k_n = E h)
+  numerics.dt_safety         dt / t_c of the two smallest floes
+  shear.window_s, spinup_s   averaging window and spin-up per theta step [s]
+"""
+
+from __future__ import annotations
+
+import copy
+
+LEVELS = {
+    # The demo's: ~30x cheaper than 'standard'-like references, mu within a few per cent (see the report).
+    "quick": {"numerics": {"stiffness_number": 800.0, "dt_safety": 0.02},
+              "shear": {"spinup_s": 100.0, "window_s": 300.0}},
+    "standard": {"numerics": {"stiffness_number": 2500.0, "dt_safety": 0.02},
+                 "shear": {"spinup_s": 100.0, "window_s": 600.0}},
+    # The published set-up: faithful stiffness.
+    "paper": {"numerics": {"stiffness_number": None, "stiffness_scale": 1.0, "dt_safety": 0.02},
+              "shear": {"spinup_s": 500.0, "window_s": 1000.0}},
+}
+
+
+def apply(raw: dict) -> dict:
+    """Copy of ``raw`` with the knobs of its fidelity level filled in where ``raw`` is silent."""
+    out = copy.deepcopy(raw)
+    level = raw.get("fidelity")
+    if level not in LEVELS:
+        return out  # no level, or an unknown one (the schema names the allowed ones)
+    for section, values in LEVELS[level].items():
+        node = out.setdefault(section, {})
+        if isinstance(node, dict):
+            for key, value in values.items():
+                node.setdefault(key, value)
+    return out
