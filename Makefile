@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput
+.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput crosscheck
 
 all: demo
 
@@ -58,6 +58,11 @@ bench-skip: setup
 
 bench-throughput: setup
 	$(BIN)/python bench/throughput/run.py
+
+# Second engine (Debian package liggghts 3.8.0; root installs it if missing). Not in CI.
+crosscheck: setup
+	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)
+	$(BIN)/python bench/crosscheck/run.py
 
 clean:
 	rm -rf build floerheo/lammps_plugins .snakemake

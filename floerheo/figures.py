@@ -32,12 +32,22 @@ def _markers(ax, df, x, y, label_by="beta", xerr=None, yerr=None):
                         label=f"{label_by} = {val:g}" + (" (quasi-static)" if qs else ""))
 
 
-def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
+def _against_I(df: pd.DataFrame, y: str):
+    """Figure with the points of ``y`` against I > 0 and a log grid of I spanning them."""
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     d = df[df.inertial_number > 0]
-    _markers(ax, d, "inertial_number", "mu", yerr="mu_se")
+    _markers(ax, d, "inertial_number", y, yerr=f"{y}_se")
+    grid = None
     if len(d):
         grid = np.logspace(np.log10(d.inertial_number.min()) - 0.3, np.log10(d.inertial_number.max()) + 0.3, 200)
+    ax.set_xscale("log")
+    ax.set_xlabel("inertial number $I$")
+    return fig, ax, d, grid
+
+
+def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
+    fig, ax, d, grid = _against_I(df, "mu")
+    if grid is not None:
         if fit_result.get("status") == "ok":
             args = [fit_result[k] for k in ("mu_0", "mu_inf", "I_0")]
             lo, hi = fit.confidence_band(rheologies.mu_of_I, fit_result, grid)
@@ -49,8 +59,6 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
                    label=r"collisional (SHL87), $v'/d=\dot\gamma$")
         coll = rheologies.collisional_mu(d.gamma_dot_per_s, d.d_a_m, d.v_fluct_rms_m_s)
         ax.plot(d.inertial_number, coll, "x", color="tab:blue", ms=4, label="collisional (SHL87), measured $v'$")
-    ax.set_xscale("log")
-    ax.set_xlabel("inertial number $I$")
     ax.set_ylabel(r"$\mu = \tau^c / p^c$")
     ax.set_title(f"version {version}")
     ax.set_ylim(bottom=min(0.0, float(np.nanmin(d.mu)) - 0.05) if len(d) else 0.0, top=1.6)
@@ -59,11 +67,8 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
 
 
 def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str) -> None:
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    d = df[df.inertial_number > 0]
-    _markers(ax, d, "inertial_number", "phi", yerr="phi_se")
-    if len(d):
-        grid = np.logspace(np.log10(d.inertial_number.min()) - 0.3, np.log10(d.inertial_number.max()) + 0.3, 200)
+    fig, ax, d, grid = _against_I(df, "phi")
+    if grid is not None:
         for key, model, style in (("linear", rheologies.phi_linear, "k-"), ("tanh", rheologies.phi_tanh, "k--")):
             res = fits.get(key, {})
             if res.get("status") == "ok":
@@ -71,8 +76,6 @@ def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str) -> None:
                 lo, hi = fit.confidence_band(model, res, grid)
                 ax.fill_between(grid, lo, hi, color="0.6", alpha=0.25)
                 ax.plot(grid, model(grid, *p), style, label=res["model"])
-    ax.set_xscale("log")
-    ax.set_xlabel("inertial number $I$")
     ax.set_ylabel(r"concentration $\phi$ (sheared region)")
     ax.set_title(f"version {version}")
     ax.legend(fontsize=7)

@@ -1,0 +1,171 @@
+"""Engine cross-check: the same stress-controlled shear cell on LAMMPS (inputs/shear_wall.lmp)
+and on LIGGGHTS 3.8 (inputs/liggghts/shear_wall.liggghts), with matched force laws
+(linear spring, damping eta_n = gamma_n m_eff, Coulomb-capped tangential spring without
+damping), the same prepared packs, the same time step; compared on mu, p^c and gamma_dot
+over several independent packs. Writes results.json and README.md here.
+
+    make crosscheck        (needs the Debian package liggghts)
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from common import make_cfg, prepared, timed_shear  # noqa: E402
+
+from floerheo import blocking, config, contact, dumps  # noqa: E402
+from floerheo.lammps_run import REPO_ROOT  # noqa: E402
+
+WORK = HERE / "work"
+ALPHA, BETA, PRESSURE = 1.8, 20.0, 6000.0
+THETAS = (18.0, 24.0)
+SPINUP_S, WINDOW_S = 100.0, 300.0
+REPLICAS = 3
+RESTITUTION_MEDIAN_PAIR = 0.5
+
+
+def read_prepared(path: Path) -> pd.DataFrame:
+    """Atoms of a LAMMPS write_data file (atom_style sphere) and its box."""
+    lines = path.read_text().splitlines()
+    box = {}
+    for ln in lines:
+        parts = ln.split()
+        if len(parts) == 4 and parts[2].endswith("lo"):
+            box[parts[2][0]] = (float(parts[0]), float(parts[1]))
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("Atoms")) + 2
+    rows = []
+    for ln in lines[start:]:
+        if not ln.strip():
+            break
+        rows.append([float(v) for v in ln.split()[:7]])
+    atoms = pd.DataFrame(rows, columns=["id", "type", "diameter", "density", "x", "y", "z"])
+    return atoms, box
+
+
+def liggghts_data(prepared_data: Path, out: Path, areal_density: float) -> None:
+    """The pack as LIGGGHTS reads it: in 2d its density column is an areal density."""
+    atoms, box = read_prepared(prepared_data)
+    text = ["floerheo pack for LIGGGHTS", "", f"{len(atoms)} atoms", "3 atom types", ""]
+    text += [f"{box[a][0]:.12g} {box[a][1]:.12g} {a}lo {a}hi" for a in "xyz"]
+    text += ["", "Atoms", ""]
+    text += [f"{int(r.id)} 2 {r.diameter:.12g} {areal_density:.8g} {r.x:.12g} {r.y:.12g} 0" for r in atoms.itertuples()]
+    out.write_text("\n".join(text) + "\n")
+
+
+def window_stats(phase, v_top, thickness, s_xx, s_yy, s_xy, L_x1, h):
+    w = phase == 1
+    area = L_x1 * thickness[w]
+    s11, s22, s21 = s_xx[w] / area / h, s_yy[w] / area / h, s_xy[w] / area / h
+    p = -(s11 + s22) / 2
+    gdot = v_top[w] / (thickness[w])  # the sheared layer's rate (both engines alike)
+    return {"mu": s21.mean() / p.mean(), "mu_se": blocking.ratio_standard_error(s21, p),
+            "p_c_Pa": p.mean(), "p_c_se": blocking.block_standard_error(p),
+            "gamma_dot_per_s": gdot.mean(), "gamma_dot_se": blocking.block_standard_error(gdot)}
+
+
+def run_lammps(cfg, pack, theta, gamma_n, out):
+    run = timed_shear(cfg, pack, out, config.RunGroup(ALPHA, BETA, PRESSURE, "A"),
+                      extra={"theta_start": theta, "n_theta": 1, "damping": "mass_velocity", "e_n": gamma_n,
+                             "x_gamma_t": 0.0, "neighbor_style": "bin", "dump_frames": 0, "dump_contacts": 0})
+    cell = run["cell"]
+    ts = dumps.read_timeseries(out / "timeseries.txt")
+    thickness = cell["y_top_m"] - cell["y_frozen_m"] + ts.L_x2_m.to_numpy() - cell["L_x2_0_m"]
+    stats = window_stats(ts.phase.to_numpy(), ts.v_top_m_s.to_numpy(), thickness, ts.S_xx_Nm.to_numpy(),
+                         ts.S_yy_Nm.to_numpy(), ts.S_xy_Nm.to_numpy(), cell["L_x1_m"], cfg["floe"]["thickness_m"])
+    return stats, cell
+
+
+def run_liggghts(cfg, pack, theta, gamma_n, cell, out):
+    out.mkdir(parents=True, exist_ok=True)
+    liggghts_data(pack / "prepared.data", out / "pack.data", cfg["floe"]["density_kg_m3"] * cfg["floe"]["thickness_m"])
+    r_min = pd.read_csv(pack / "floes.csv").r_m.min()
+    variables = {"data_in": "pack.data", "k_n": contact.normal_stiffness_N_m(cfg, PRESSURE),
+                 "k_t": contact.tangential_stiffness_N_m(cfg, PRESSURE), "gamma_n": gamma_n,
+                 "mu_g": cfg["floe"]["friction"], "dt": cell["dt_s"], "pressure": PRESSURE,
+                 "h": cfg["floe"]["thickness_m"], "theta": theta, "n_spinup": cell["n_spinup"],
+                 "n_window": cell["n_window"], "n_ts": cell["n_timeseries"], "frozen_fraction": 0.1,
+                 "top_fraction": 0.1, "skin": r_min}
+    cmd = ["stdbuf", "-o0", "liggghts", "-in", str(REPO_ROOT / "inputs" / "liggghts" / "shear_wall.liggghts"),
+           "-log", "log.liggghts"]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
+    if proc.returncode != 0 or "ERROR" in proc.stdout:
+        raise RuntimeError(f"LIGGGHTS failed in {out}:\n{proc.stdout[-3000:]}")
+    # The disc mass rho h pi r^2 must hold in LIGGGHTS too (its 2d density is areal).
+    mass = float(proc.stdout.split("floerheo: total floe mass ")[1].split()[0])
+    expected = float(np.sum(contact.disc_mass_kg(pd.read_csv(pack / "floes.csv").r_m, cfg)))
+    if abs(mass / expected - 1) > 1e-6:
+        raise RuntimeError(f"LIGGGHTS floe mass {mass} kg differs from the disc mass {expected} kg")
+    ts = pd.read_csv(out / "timeseries.txt", sep=r"\s+", comment="#",
+                     names=["phase", "v_top_m_s", "H_m", "S_xx_Nm", "S_yy_Nm", "S_xy_Nm"])
+    return window_stats(ts.phase.to_numpy(), ts.v_top_m_s.to_numpy(), ts.H_m.to_numpy(), ts.S_xx_Nm.to_numpy(),
+                        ts.S_yy_Nm.to_numpy(), ts.S_xy_Nm.to_numpy(), cell["L_x1_m"], cfg["floe"]["thickness_m"])
+
+
+def main():
+    if shutil.which("liggghts") is None:
+        sys.exit("liggghts not found: apt-get install liggghts (Debian package, 3.8.0)")
+    rows = []
+    for rep in range(REPLICAS):
+        cfg = make_cfg(sweep={"alpha": [ALPHA], "beta_m": [BETA], "pressure_Pa": [PRESSURE], "version": ["A"]},
+                       fsd={"seed": 2000 + rep}, preparation={"concentration_initial": 0.78, "concentration_final": 0.83},
+                       shear={"spinup_s": SPINUP_S, "window_s": WINDOW_S})
+        pack = prepared(cfg, ALPHA, BETA, WORK / f"pack{rep}")
+        # One damping rate gamma_n = eta / m_eff for all pairs: restitution 0.5 for two median floes.
+        r_med = pd.read_csv(pack / "floes.csv").r_m.median()
+        m_eff = float(contact.disc_mass_kg(r_med, cfg)) / 2
+        omega0 = np.sqrt(contact.normal_stiffness_N_m(cfg, PRESSURE) / m_eff)
+        ln_e = np.log(RESTITUTION_MEDIAN_PAIR)
+        gamma_n = 2 * omega0 * (-ln_e) / np.sqrt(np.pi**2 + ln_e**2)
+        for theta in THETAS:
+            lmp_stats, cell = run_lammps(cfg, pack, theta, gamma_n, WORK / f"lammps_{rep}_{theta:g}")
+            lig_stats = run_liggghts(cfg, pack, theta, gamma_n, cell, WORK / f"liggghts_{rep}_{theta:g}")
+            for engine, st in (("LAMMPS", lmp_stats), ("LIGGGHTS", lig_stats)):
+                rows.append({"replica": rep, "theta_deg": theta, "engine": engine, **st})
+            print(rows[-2], rows[-1], flush=True)
+    df = pd.DataFrame(rows)
+    (HERE / "results.json").write_text(df.to_json(orient="records", indent=2))
+    write_report(df)
+
+
+def write_report(df: pd.DataFrame):
+    lines = ["# Engine cross-check: LAMMPS against LIGGGHTS on the shear cell", "",
+             "Made by `make crosscheck` (`bench/crosscheck/run.py`). The default config's largest floe set "
+             f"(alpha {ALPHA}, beta {BETA:g} m), p = {PRESSURE:g} Pa, version A, stiffness number 800, "
+             f"{len(df.replica.unique())} independent packs, spin-up {SPINUP_S:g} s and window {WINDOW_S:g} s at each "
+             "theta. Both engines run the same pack with the same time step and a matched law: linear normal spring "
+             "with damping eta_n = gamma_n m_eff (LAMMPS `damping mass_velocity`, LIGGGHTS `hooke/stiffness`), "
+             "gamma_n set for restitution 0.5 of two median floes, tangential spring with Coulomb cap and no "
+             "tangential damping (LIGGGHTS does not cap it). Contact stress from the summed per-floe "
+             "stress/atom of the sheared layer in both; gamma_dot here is V_top over the layer thickness.", "",
+             "| theta [deg] | quantity | LAMMPS (mean ± s.e. over packs) | LIGGGHTS | difference | within 2 s.e. |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for theta, d in df.groupby("theta_deg"):
+        for q in ("mu", "p_c_Pa", "gamma_dot_per_s"):
+            a = d[d.engine == "LAMMPS"][q].to_numpy()
+            b = d[d.engine == "LIGGGHTS"][q].to_numpy()
+            # Paired by pack: the difference's scatter over packs is its error.
+            diff = b - a
+            se_a, se_b = a.std(ddof=1) / np.sqrt(len(a)), b.std(ddof=1) / np.sqrt(len(b))
+            se_d = diff.std(ddof=1) / np.sqrt(len(diff))
+            within = bool(abs(diff.mean()) <= 2 * max(se_d, 1e-300))
+            lines.append(f"| {theta:g} | {q} | {a.mean():.4g} ± {se_a:.2g} | {b.mean():.4g} ± {se_b:.2g} | "
+                         f"{diff.mean():+.3g} ± {se_d:.2g} | {'yes' if within else 'no'} |")
+    lines += ["", "Raw numbers: `results.json`."]
+    (HERE / "README.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
