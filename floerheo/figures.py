@@ -109,21 +109,29 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str) -> None:
 
 
 def velocity_profiles(profiles: pd.DataFrame, path, version: str) -> None:
+    """Mean u1(x2) per beta for each theta (wall mode) or imposed rate (lees_edwards),
+    and var(u2)/var(u1) where the reduction measured it (wall mode)."""
     betas = sorted(profiles.beta.unique())
-    fig, axes = plt.subplots(2, len(betas), figsize=(4.2 * len(betas), 7.0), squeeze=False)
+    key = "theta_deg" if profiles.theta_deg.notna().any() else "gamma_dot_per_s"
+    label = {"theta_deg": r"$\theta$={:g}$^\circ$", "gamma_dot_per_s": r"$\dot\gamma$={:.2g} s$^{{-1}}$"}[key]
+    has_var = "var_u1_m2_s2" in profiles and profiles.var_u1_m2_s2.notna().any()
+    fig, axes = plt.subplots(2 if has_var else 1, len(betas), figsize=(4.2 * len(betas), 7.0 if has_var else 3.8),
+                             squeeze=False)
     for j, beta in enumerate(betas):
         d = profiles[profiles.beta == beta]
-        thetas = sorted(d.theta_deg.unique())
-        colours = plt.cm.plasma(np.linspace(0, 0.9, len(thetas)))
-        for c, th in zip(colours, thetas):
-            dd = d[d.theta_deg == th].groupby("x2_over_H", as_index=False).mean(numeric_only=True)
-            axes[0, j].plot(dd.u1_m_s, dd.x2_over_H, "-", color=c, label=rf"$\theta$={th:g}$^\circ$")
-            with np.errstate(divide="ignore", invalid="ignore"):
-                axes[1, j].plot(dd.var_u2_m2_s2 / dd.var_u1_m2_s2, dd.x2_over_H, "-", color=c)
+        steps = sorted(d[key].unique())
+        colours = plt.cm.plasma(np.linspace(0, 0.9, len(steps)))
+        for c, step in zip(colours, steps):
+            dd = d[d[key] == step].groupby("x2_over_H", as_index=False).mean(numeric_only=True)
+            axes[0, j].plot(dd.u1_m_s, dd.x2_over_H, "-", color=c, label=label.format(step))
+            if has_var:
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    axes[1, j].plot(dd.var_u2_m2_s2 / dd.var_u1_m2_s2, dd.x2_over_H, "-", color=c)
         axes[0, j].set_title(rf"$\beta$ = {beta:g} m, version {version}")
         axes[0, j].set_xlabel(r"$\langle u_1 \rangle$ [m s$^{-1}$]")
-        axes[1, j].set_xlabel(r"var($u_2$) / var($u_1$)")
-        axes[1, j].set_xscale("log")
+        if has_var:
+            axes[1, j].set_xlabel(r"var($u_2$) / var($u_1$)")
+            axes[1, j].set_xscale("log")
         for ax in axes[:, j]:
             ax.set_ylabel(r"$x_2 / H$")
     axes[0, 0].legend(fontsize=6, ncol=2)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import config, contact, figures, fit, prepare, reduce, shear
+from . import config, contact, figures, fit, lees_edwards, prepare, reduce, shear
 from .lammps_run import write_atomically
 
 log = logging.getLogger("floerheo")
@@ -27,14 +27,22 @@ def prepare_pack(cfg, floes_csv, fsd_json, data_out, lammps_log, mpi_tasks=1, mp
     prepare.prepare_pack(cfg, floes_csv, fsd_json, data_out, lammps_log, mpi_tasks, mpi)
 
 
-def shear_run(cfg, group, floes_csv, prepared_data, out_dir, lammps_log, mpi_tasks=1, mpi="mpiexec"):
-    shear.run_shear(cfg, group, floes_csv, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
+def shear_output_names(cfg) -> list[str]:
+    return lees_edwards.output_names(cfg) if cfg["shear_mode"] == "lees_edwards" else shear.output_names(cfg)
+
+
+def shear_run(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_log, mpi_tasks=1, mpi="mpiexec"):
+    if cfg["shear_mode"] == "lees_edwards":
+        lees_edwards.run_shear(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
+    else:
+        shear.run_shear(cfg, group, floes_csv, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
 
 
 def reduce_group(cfg, group, shear_dir, fsd_json, steps_csv, profiles_csv):
     info = json.loads(Path(fsd_json).read_text())
-    steps, profiles = reduce.reduce_run(shear_dir, info, cfg)
-    meta = {"alpha": group.alpha, "beta": group.beta_m, "pressure_target_Pa": group.pressure_Pa,
+    mode = lees_edwards if cfg["shear_mode"] == "lees_edwards" else reduce
+    steps, profiles = mode.reduce_run(shear_dir, info, cfg)
+    meta = {"shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m, "pressure_target_Pa": group.pressure_Pa,
             "version": group.version, "n_floes": info["n_floes"],
             "d_a_m": info["d_a_closed_form_m"] or info["d_a_sample_m"], "d_a_sample_m": info["d_a_sample_m"],
             "size_span": info["size_span"], "stiffness_scale": contact.stiffness_scale(cfg, group.pressure_Pa),

@@ -19,7 +19,7 @@ static constexpr double PI = 3.14159265358979323846;
 
 FixFloeDrag::FixFloeDrag(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), rho_water(1027.0), drag_coeff(5.0e-3), ocean_vx(0.0), ocean_vy(0.0),
-    power_local(0.0)
+    ocean_shear_rate(0.0), ocean_shear_y0(0.0), power_local(0.0)
 {
   if (!atom->radius_flag) error->all(FLERR, "Fix floe/drag requires atom attribute radius");
 
@@ -40,8 +40,13 @@ FixFloeDrag::FixFloeDrag(LAMMPS *lmp, int narg, char **arg) :
       ocean_vx = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       ocean_vy = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
       iarg += 3;
+    } else if (strcmp(arg[iarg], "shear") == 0) {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix floe/drag shear", error);
+      ocean_shear_rate = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      ocean_shear_y0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      iarg += 3;
     } else {
-      error->all(FLERR, "Unknown fix floe/drag keyword: {} (allowed: rho_w, cdw, ocean)",
+      error->all(FLERR, "Unknown fix floe/drag keyword: {} (allowed: rho_w, cdw, ocean, shear)",
                  arg[iarg]);
     }
   }
@@ -81,6 +86,7 @@ void FixFloeDrag::min_post_force(int vflag)
 
 void FixFloeDrag::post_force(int /*vflag*/)
 {
+  double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
   double *radius = atom->radius;
@@ -91,7 +97,7 @@ void FixFloeDrag::post_force(int /*vflag*/)
   double power = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double dvx = v[i][0] - ocean_vx;
+    const double dvx = v[i][0] - ocean_vx - ocean_shear_rate * (x[i][1] - ocean_shear_y0);
     const double dvy = v[i][1] - ocean_vy;
     const double speed = std::sqrt(dvx * dvx + dvy * dvy);
     const double coeff = prefactor * radius[i] * radius[i] * speed;    // kg s^-1

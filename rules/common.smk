@@ -1,6 +1,6 @@
 # Shared helpers: the validated configuration, the run groups and the paths.
 from floerheo import config as floerheo_config
-from floerheo import shear as floerheo_shear
+from floerheo import stages as floerheo_stages
 
 # Validation (and defaults from the JSON schema) before any job starts; a bad
 # field stops the workflow here with its name, value and allowed range.
@@ -14,8 +14,8 @@ ENV = "../envs/environment.yaml"
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"
 FLOE_SET = "alpha~{alpha}/beta~{beta}"
-# Files one shear run writes (theta steps are known from the config).
-SHEAR_OUTPUTS = [f"{RESULTS}/shear/{GROUP}/{name}" for name in floerheo_shear.output_names(CFG)]
+# Files one shear run writes (theta steps or target I are known from the config).
+SHEAR_OUTPUTS = [f"{RESULTS}/shear/{GROUP}/{name}" for name in floerheo_stages.shear_output_names(CFG)]
 
 
 def reduced_steps():

@@ -1,7 +1,8 @@
 rule shear:
-    """One stress-controlled shear run per run group, theta stepped inside it."""
+    """One shear run per run group: theta (wall) or target I (lees_edwards) stepped inside it."""
     input:
         floes=rules.floes.output.floes,
+        fsd=rules.floes.output.fsd,
         data=rules.prepare.output.data,
     output:
         SHEAR_OUTPUTS,

@@ -158,7 +158,18 @@ def main():
             cost = f"~{ref_cpu * scale:.0f} (extrapolated)"
         lines.append(f"| {level} | {kappa_txt} | {L['numerics']['dt_safety']} | "
                      f"{L['shear']['spinup_s']:g} / {L['shear']['window_s']:g} | {err} | {cost} |")
-    lines += ["",
+    paper_cpu = ref_cpu * np.sqrt(5e9 / 6000 / 8333.3) * (0.01 / 0.02) * 1500.0 / 700.0
+    lines += ["", f"Per run here, `quick` is {paper_cpu / q.loc['quick', 'cpu_s']:.0f}x and `standard` "
+              f"{paper_cpu / q.loc['standard', 'cpu_s']:.0f}x faster than `paper` (extrapolated: steps grow as "
+              "sqrt(k_n), and with the simulated time), at the mu errors above against the reference.",
+              "",
+              "**Reading.** With two replicas and 300-600 s windows the noise on mu is ~3 % per point; at this "
+              "level neither the stiffness (down to a stiffness number of 250) nor the time step (up to 0.1 t_c) "
+              "nor the window length moves mu beyond its noise. The system size does (S_tot = 250^2 m^2: +8.5 % "
+              "in mu, a finite-size effect of ~200 floes), and the size cut-off moves p^c and gamma_dot beyond "
+              "their noise (d_min = 10 m: fewer small floes, a stiffer, slower pack). `standard` buys ~1 % on mu "
+              "for ~3x the cost of `quick`; resolving differences below 3 % needs more replicas, not other knobs.",
+              "",
               "The time-step rule is dt = dt_safety x t_c with t_c = pi sqrt(m_eff / k_n) of the two smallest floes, "
               "and the stiffness rule is a fixed stiffness number k_n/(p h): both dimensionless, so a level carries "
               "to other pressures and floe sizes.", "", "Raw data: `work/runs.csv` (not committed), `summary.csv`, "

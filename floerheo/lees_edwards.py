@@ -1,0 +1,155 @@
+"""The rate-controlled shear mode: a fully periodic cell sheared at imposed rates with
+the box height holding sigma_22 at the target pressure (inputs/shear_lees_edwards.lmp).
+
+Each run steps through the target inertial numbers of ``lees_edwards.inertial_numbers``;
+a target I becomes a shear rate gamma_dot = I sqrt(p / rho) / d_a. Each step has a
+strain-based spin-up (discarded) and an averaging window; the reduction tests the
+window for steady state (no drift between its halves) and for the held pressure.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import blocking, config, contact, dumps
+from .lammps_run import INPUTS_DIR, run_deck
+
+
+def shear_rates_per_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> list[float]:
+    """gamma_dot = I sqrt(p/rho) / d_a for each target inertial number (ascending)."""
+    rho = cfg["floe"]["density_kg_m3"]
+    return [float(I * np.sqrt(pressure_Pa / rho) / d_a_m) for I in sorted(cfg["lees_edwards"]["inertial_numbers"])]
+
+
+def output_names(cfg: dict) -> list[str]:
+    n = len(cfg["lees_edwards"]["inertial_numbers"])
+    return ["timeseries.txt", "cell.json"] + [f"profile_{k}.txt" for k in range(n)]
+
+
+def variables(cfg: dict, group: config.RunGroup, radii_m, d_a_m: float) -> dict:
+    le, oc, out = cfg["lees_edwards"], cfg["ocean"], cfg["output"]
+    rates = shear_rates_per_s(cfg, group.pressure_Pa, d_a_m)
+    return {
+        **contact.material_variables(cfg, group.pressure_Pa),
+        **contact.neighbor_variables(cfg, radii_m),
+        "version": group.version,
+        "pressure": group.pressure_Pa,
+        "gamma_dots": [f"{g:.10g}" for g in rates],
+        "n_rates": len(rates),
+        "spinup_strain": le["spinup_strain"],
+        "window_strain": le["window_strain"],
+        "pressure_time": le["pressure_time_s"],
+        "timeseries_per_window": out["timeseries_per_window"],
+        "thermo_per_step": out["thermo_per_step"],
+        "rho_w": oc["density_kg_m3"],
+        "cdw": oc["drag_coefficient"],
+    }
+
+
+def run_shear(cfg: dict, group: config.RunGroup, floes_csv, fsd_json, prepared_data, out_dir, log_path,
+              mpi_tasks: int = 1, mpi: str = "mpiexec") -> None:
+    radii = pd.read_csv(floes_csv).r_m.to_numpy()
+    info = json.loads(Path(fsd_json).read_text())
+    d_a = info["d_a_closed_form_m"] or info["d_a_sample_m"]
+    out_dir = Path(out_dir)
+    run_deck(INPUTS_DIR / "shear_lees_edwards.lmp", {**variables(cfg, group, radii, d_a), "data_in": "prepared.data"},
+             outputs={name: out_dir / name for name in output_names(cfg)}, log_path=log_path,
+             inputs={"prepared.data": prepared_data}, mpi_tasks=mpi_tasks, mpi=mpi)
+
+
+def read_profile(path) -> pd.DataFrame:
+    """Window-mean u1 per x2 bin from the deck's fix ave/chunk file (instantaneous profiles)."""
+    rows, block = [], []
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("#"):
+            continue
+        parts = line.split()
+        if len(parts) == 3:  # block header: step, number of chunks, total count
+            if block:
+                rows.append(block)
+            block = []
+        elif len(parts) == 4:  # chunk, coordinate (reduced), count, vx
+            block.append([float(p) for p in parts])
+    if block:
+        rows.append(block)
+    arr = np.array(rows)  # (frames, chunks, 4)
+    return pd.DataFrame({"x2_over_H": arr[0, :, 1], "u1_m_s": arr[:, :, 3].mean(axis=0),
+                         "u1_se": arr[:, :, 3].std(axis=0, ddof=1) / np.sqrt(arr.shape[0]),
+                         "n_samples": arr[:, :, 2].sum(axis=0)})
+
+
+def _drift_free(series: np.ndarray) -> bool:
+    """Steady state: the window's two halves agree within twice their combined error."""
+    a, b = np.array_split(series, 2)
+    err = np.hypot(blocking.block_standard_error(a, 4), blocking.block_standard_error(b, 4))
+    return bool(abs(a.mean() - b.mean()) <= 2 * err)
+
+
+def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
+    """steps.csv rows (one per target I) in the rheology.csv contract, and the profiles."""
+    shear_dir = Path(shear_dir)
+    cell = json.loads((shear_dir / "cell.json").read_text())
+    ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
+    h, rho = cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"]
+    d_a = fsd_info["d_a_closed_form_m"] or fsd_info["d_a_sample_m"]
+    targets = sorted(cfg["lees_edwards"]["inertial_numbers"])
+    out, profiles = [], []
+    for k, I_target in enumerate(targets):
+        w = ts[(ts.rate_index == k) & (ts.phase == 1)]
+        # LAMMPS's pressure tensor P = sum r (x) f / V (pxy = r_x f_y); sigma = -P / h [Pa].
+        s11, s22 = -w.P_xx_Nm.to_numpy() / h, -w.P_yy_Nm.to_numpy() / h
+        tau = -w.P_xy_Nm.to_numpy() / h  # sigma_21: the pressure tensor keeps r_x f_y only
+        p = -(s11 + s22) / 2
+        area = (w.L_x1_m * w.L_x2_m).to_numpy()
+        p_k = ((w.Pk_xx_Nm + w.Pk_yy_Nm) / 2).to_numpy() / h
+        tau_k = -w.Pk_xy_Nm.to_numpy() / h
+        p_rot = -(w.erot_J.to_numpy() / area) / h  # rotational part: tensile
+        gdot = float(w.gamma_dot_per_s.iloc[0])
+        p_mean = p.mean()
+        inertial = d_a * gdot * np.sqrt(rho / p_mean)
+        se_p = blocking.block_standard_error(p)
+        mu_series = tau / p
+        out.append({
+            "theta_index": k, "theta_deg": np.nan, "inertial_number_target": I_target,
+            "n_frames": len(w), "window_s": float(w.time_s.iloc[-1] - w.time_s.iloc[0]),
+            "strain_window": float(w.strain.iloc[-1] - w.strain.iloc[0]),
+            "v_top_mean": np.nan, "v_top_var": np.nan, "v_top_se": np.nan,
+            "L_x2_m": float(w.L_x2_m.mean()),
+            "gamma_dot_per_s": gdot, "gamma_dot_se": 0.0,
+            "p_c_Pa": float(p_mean), "p_c_se": se_p,
+            "tau_c_Pa": float(tau.mean()), "tau_c_se": blocking.block_standard_error(tau),
+            "tau_c_antisym_Pa": np.nan,
+            "sigma_c_11_Pa": float(s11.mean()), "sigma_c_22_Pa": float(s22.mean()),
+            "sigma_22_held": bool(abs(-s22.mean() / cell["pressure_target_Pa"] - 1) < 0.05),
+            "p_k_Pa": float(p_k.mean()), "tau_k_Pa": float(tau_k.mean()), "p_rot_Pa": float(p_rot.mean()),
+            "p_t_Pa": float(p_mean + p_k.mean() + p_rot.mean()), "tau_t_Pa": float(tau.mean() + tau_k.mean()),
+            "mu": float(tau.mean() / p_mean), "mu_se": blocking.ratio_standard_error(tau, p),
+            "mu_t": float((tau.mean() + tau_k.mean()) / (p_mean + p_k.mean() + p_rot.mean())),
+            "contact_stress_source": "pressure tensor (pair) of the whole cell",
+            "inertial_number": float(inertial),
+            "inertial_number_se": float(inertial * 0.5 * se_p / p_mean),
+            "phi": float(w.phi.mean()), "phi_se": blocking.block_standard_error(w.phi.to_numpy()),
+            "v_fluct_rms_m_s": np.nan,
+            "quasi_static": False,
+            "steady": _drift_free(mu_series) and _drift_free(p),
+            "kinetic_stress_reference": "imposed linear profile (compute temp/deform)",
+        })
+        prof = read_profile(shear_dir / f"profile_{k}.txt")
+        prof.insert(0, "gamma_dot_per_s", gdot)
+        prof.insert(0, "theta_deg", np.nan)
+        prof.insert(0, "theta_index", k)
+        profiles.append(prof)
+    return pd.DataFrame(out), pd.concat(profiles, ignore_index=True)
+
+
+def profile_linearity(profile: pd.DataFrame, gamma_dot: float, height_m: float) -> float:
+    """Largest deviation of the mean profile from its best straight line, relative to the
+    imposed velocity difference gamma_dot * height across the cell."""
+    x = profile.x2_over_H.to_numpy()
+    u = profile.u1_m_s.to_numpy()
+    fit = np.polyval(np.polyfit(x, u, 1), x)
+    return float(np.max(np.abs(u - fit)) / (gamma_dot * height_m))
