@@ -19,7 +19,7 @@ preparation:
   relax_chunk_s: 10
 lees_edwards:
   inertial_numbers: [0.05, 0.2]
-  spinup_strain: 0.5
+  spinup_strain: 1.0
   window_strain: 1.0
 output:
   timeseries_per_window: 100

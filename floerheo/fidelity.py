@@ -24,6 +24,10 @@ LEVELS = {
 }
 
 
+# Knobs that set the same thing: a config that sets one of them overrides the level's whole group.
+ALTERNATIVES = [("numerics", {"stiffness_number", "stiffness_scale"})]
+
+
 def apply(raw: dict) -> dict:
     """Copy of ``raw`` with the knobs of its fidelity level filled in where ``raw`` is silent."""
     out = copy.deepcopy(raw)
@@ -32,7 +36,11 @@ def apply(raw: dict) -> dict:
         return out  # no level, or an unknown one (the schema names the allowed ones)
     for section, values in LEVELS[level].items():
         node = out.setdefault(section, {})
-        if isinstance(node, dict):
-            for key, value in values.items():
-                node.setdefault(key, value)
+        if not isinstance(node, dict):
+            continue
+        given = set(node)
+        for key, value in values.items():
+            if any(sec == section and key in group and given & group for sec, group in ALTERNATIVES):
+                continue
+            node.setdefault(key, value)
     return out

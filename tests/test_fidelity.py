@@ -37,3 +37,9 @@ def test_paper_level_is_faithful():
 def test_unknown_level_is_named():
     with pytest.raises(config.ConfigError, match="fidelity = 'fast' is outside the allowed range one of 'quick'"):
         config.validate(_raw(fidelity="fast"))
+
+
+def test_explicit_stiffness_scale_overrides_the_levels_stiffness_number():
+    cfg = config.validate(_raw(fidelity="quick", numerics={"stiffness_scale": 1.0}))
+    assert cfg["numerics"]["stiffness_number"] is None
+    assert contact.normal_stiffness_N_m(cfg, 6000) == pytest.approx(5e9 * 0.5)

@@ -55,3 +55,4 @@ def test_mu_positive_and_rises_with_I(le_run):
     _, _, steps, _ = le_run
     assert np.all(steps.mu > 0) and np.all(steps.p_c_Pa > 0)
     assert steps.mu.iloc[-1] > steps.mu.iloc[0] - 2 * np.hypot(steps.mu_se.iloc[0], steps.mu_se.iloc[-1])
+

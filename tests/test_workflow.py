@@ -46,6 +46,22 @@ def test_smallest_config_end_to_end(tmp_path):
     assert (results / "prepared" / "alpha~1.5" / "beta~10" / "log.lammps").exists()
 
 
+@pytest.mark.workflow
+def test_lees_edwards_mode_end_to_end(tmp_path):
+    proc = _snakemake(tmp_path, "--profile", str(REPO / "profiles" / "local"),
+                      "--configfile", str(REPO / ".test" / "lees_edwards.yaml"))
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
+    results = tmp_path / "results" / "test_lees_edwards"
+    df = pd.read_csv(results / "rheology.csv")
+    assert set(RHEOLOGY_COLUMNS) <= set(df.columns) and set(df.shear_mode) == {"lees_edwards"}
+    assert len(df) == 2 * 2  # versions A and B, 2 target inertial numbers
+    for version in ("A", "B"):
+        for name in FIGURES:
+            assert (results / f"version~{version}" / name).stat().st_size > 10_000
+    log_b = (results / "shear" / "alpha~1.5" / "beta~10" / "p~6000" / "version~B" / "log.lammps").read_text()
+    assert "floe/drag rho_w 1027.0 cdw 0.005 shear" in log_b  # ocean moving with the mean shear
+
+
 def test_herman2022_dry_run_lists_252_run_groups(tmp_path):
     proc = _snakemake(tmp_path, "-n", "--configfile", str(REPO / "config" / "herman2022.yaml"))
     assert proc.returncode == 0, proc.stderr[-3000:]
