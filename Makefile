@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput crosscheck
+.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-shear-modes crosscheck
 
 all: demo
 
@@ -44,7 +44,7 @@ lint: setup
 	$(BIN)/snakemake --lint
 
 # Benchmarks (long; not part of the tests). Each rewrites bench/<name>/README.md.
-bench: bench-throughput bench-skip bench-stability bench-accuracy
+bench: bench-throughput bench-skip bench-stability bench-accuracy bench-shear-modes
 
 bench-accuracy: setup
 	$(BIN)/python bench/accuracy/run.py --replicas 2 --jobs $(CORES)
@@ -58,6 +58,9 @@ bench-skip: setup
 
 bench-throughput: setup
 	$(BIN)/python bench/throughput/run.py
+
+bench-shear-modes: setup
+	$(BIN)/python bench/shear_modes/run.py
 
 # Second engine (Debian package liggghts 3.8.0; root installs it if missing). Not in CI.
 crosscheck: setup

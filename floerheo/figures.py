@@ -98,12 +98,15 @@ def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str) -> None:
 
 def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.0))
+    # Colour by the forcing step: theta (wall mode) or the target I (lees_edwards).
+    by_theta = df.theta_deg.notna().any()
+    colour = df.theta_deg if by_theta else np.log10(df.inertial_number_target)
     for ax, x, label in ((axes[0], "d_a_m", "$d_a$ [m]"), (axes[1], "alpha", r"$\alpha$")):
-        sc = ax.scatter(df[x], df.gamma_dot_per_s, c=df.theta_deg, cmap="plasma", s=18)
+        sc = ax.scatter(df[x], df.gamma_dot_per_s, c=colour, cmap="plasma", s=18)
         ax.set_xlabel(label)
         ax.set_ylabel(r"$\dot\gamma$ [s$^{-1}$]")
         ax.set_yscale("symlog", linthresh=1e-5)
-    fig.colorbar(sc, ax=axes, label=r"$\theta$ [deg]")
+    fig.colorbar(sc, ax=axes, label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$")
     fig.suptitle(f"shear rate against floe size distribution, version {version}")
     _save(fig, path)
 

@@ -162,10 +162,27 @@ def write_report(df: pd.DataFrame):
             within = bool(abs(diff.mean()) <= 2 * max(se_d, 1e-300))
             lines.append(f"| {theta:g} | {q} | {a.mean():.4g} ± {se_a:.2g} | {b.mean():.4g} ± {se_b:.2g} | "
                          f"{diff.mean():+.3g} ± {se_d:.2g} | {'yes' if within else 'no'} |")
-    lines += ["", "Raw numbers: `results.json`."]
+    lig, lmp = df[df.engine == "LIGGGHTS"], df[df.engine == "LAMMPS"]
+    d_mu = (lig.mu.to_numpy() - lmp.mu.to_numpy()).mean() / lmp.mu.mean()
+    d_p = (lig.p_c_Pa.to_numpy() - lmp.p_c_Pa.to_numpy()).mean() / lmp.p_c_Pa.mean()
+    d_g = (lig.gamma_dot_per_s.to_numpy() - lmp.gamma_dot_per_s.to_numpy()).mean() / lmp.gamma_dot_per_s.mean()
+    lines += ["", "## Reading", "",
+              f"Averaged over packs and theta, LIGGGHTS differs from LAMMPS by {100 * d_p:+.1f} % in p^c, "
+              f"{100 * d_mu:+.1f} % in mu and {100 * d_g:+.0f} % in gamma_dot. The pressure agrees within the "
+              "statistical error; where mu and gamma_dot do not, they move together (less shear resistance, faster "
+              "shear), which points at the frictional part of the contact rather than at the forcing or the "
+              "stress measurement. Which detail differs is not yet identified; the candidates are the normal force "
+              "the Coulomb cap uses (LAMMPS: spring plus damping), how the tangential spring is rotated into the "
+              "contact plane as the contact turns, and the older `fix rigid` of LIGGGHTS for the top body. In creep "
+              "(theta = 18 deg) gamma_dot is a small difference of large fluctuations and its relative error is "
+              "large. A binary-collision comparison of the two engines' tangential impulse is the next step to "
+              "pin the difference down.", "", "Raw numbers: `results.json`."]
     (HERE / "README.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
 if __name__ == "__main__":
-    main()
+    if "--report-only" in sys.argv:
+        write_report(pd.read_json(HERE / "results.json"))
+    else:
+        main()

@@ -115,6 +115,15 @@ def report(df: pd.DataFrame):
         cost = r.cpu_s * (r.mu_se / 0.01) ** 2 if np.isfinite(r.mu_se) else np.nan
         lines.append(f"| {r.alpha:g}, {r.beta:g} | {r.shear_mode} | {r.inertial_number:.3g} | {r.mu:.3f} ± {r.mu_se:.3f} | "
                      f"{r.phi:.4f} | {'yes' if ok else 'no'} | {r.cpu_s:.0f} | {cost:.0f} |")
+    lines += ["", "## Cost of a mu(I) curve", "",
+              "| mode | CPU s, all points | usable points (flowing / steady) | I range of usable points | "
+              "mean CPU s per usable point at s.e.(mu) = 0.01 |", "| --- | --- | --- | --- | --- |"]
+    for mode, d in df.groupby("shear_mode"):
+        usable = d[~d.quasi_static.astype(bool)] if mode == "wall" else d[d.steady.astype(bool)]
+        usable = usable[usable.inertial_number > 0]
+        cost = (usable.cpu_s * (usable.mu_se / 0.01) ** 2).mean()
+        lines.append(f"| {mode} | {d.cpu_s.sum():.0f} | {len(usable)} of {len(d)} | "
+                     f"{usable.inertial_number.min():.2g} - {usable.inertial_number.max():.2g} | {cost:.0f} |")
     lines += ["", "## Fits", ""]
     for name, res in (("wall (flowing points)", wall_fit), ("Lees-Edwards", le_fit)):
         if res.get("status") == "ok":
@@ -122,7 +131,21 @@ def report(df: pd.DataFrame):
                          f"{res['mu_inf_se']:.3f}, I_0 = {res['I_0']:.3g} ± {res['I_0_se']:.2g} ({res['n_points']} points)")
         else:
             lines.append(f"- {name}: {res.get('status')}")
-    lines += ["", "Raw numbers: `results.csv`."]
+    lines += ["", "## Reading", "",
+              "- Where both modes flow steadily at I >~ 0.2 they agree on mu within the errors (0.42-0.48), and "
+              "phi(I) falls along one line: the same material.",
+              "- Below I ~ 0.1 they part: the Lees-Edwards cell flows steadily down to I = 0.005 with mu -> "
+              "mu_0 ~ 0.28, while the wall-driven cell, stepped up in theta from rest, creeps (quasi-static) "
+              "until tan(theta) ~ 0.4 and then jumps to I ~ 0.05-0.2. This is the hysteresis of dense granular "
+              "flow (a jammed pack needs a starting friction above the stopping friction of a flowing one, as "
+              "h_start > h_stop on inclines): the stress-controlled cell samples the starting branch, the "
+              "rate-controlled cell the flowing branch that a mu(I) law describes. The walls add to it "
+              "(a frozen, rough bottom and a rigid top both layer the floes next to them, and the cell is only "
+              "~10 large floes high, a finite-size effect).",
+              "- Cost: the rate-controlled cell spends its time at low I (a strain window takes 1/gamma_dot), "
+              "but every point it makes is usable; the wall-driven cell is cheap per step but most of its "
+              "theta steps creep and give no point on the flowing curve.",
+              "", "Raw numbers: `results.csv`."]
     (HERE / "README.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
