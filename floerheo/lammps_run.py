@@ -43,7 +43,10 @@ def command(deck: str | Path, variables: dict, mpi_tasks: int = 1, mpi: str = "m
     for name, value in variables.items():
         cmd += ["-var", name, *(str(v) for v in (value if isinstance(value, (list, tuple)) else [value]))]
     if mpi_tasks > 1:
-        mpiexec = shutil.which(mpi) or str(Path(sys.executable).parent / mpi)
+        # The wheel's LAMMPS is built against MPICH: use the mpiexec of the mpich wheel beside
+        # this interpreter before any other on PATH (an Open MPI mpiexec cannot start it).
+        beside = Path(sys.executable).parent / mpi
+        mpiexec = str(beside) if beside.exists() else (shutil.which(mpi) or mpi)
         cmd = [mpiexec, "-n", str(mpi_tasks)] + cmd
     return cmd
 

@@ -10,6 +10,7 @@ over several independent packs. Writes results.json and README.md here.
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -113,7 +114,56 @@ def run_liggghts(cfg, pack, theta, gamma_n, cell, out):
                         ts.S_yy_Nm.to_numpy(), ts.S_xy_Nm.to_numpy(), cell["L_x1_m"], cfg["floe"]["thickness_m"])
 
 
+def binary_collisions() -> list[dict]:
+    """Two-floe collisions in both engines (r = 2 m and 3 m, 1 m/s): the largest relative difference
+    of the final velocities and spins, for sliding, sticking and damped contacts."""
+    sys.path.insert(0, str(REPO_ROOT))
+    from floerheo import lammps_run
+    from tests.lmp_dumps import column, read_custom_dump
+
+    r1, r2, v0, k_n, nu = 2.0, 3.0, 1.0, 2.4e6, 0.33
+    k_t = k_n * 2 * (1 - nu**2) / ((2 - nu) * (1 + nu))
+    m1, m2 = (460.0 * np.pi * r**2 for r in (r1, r2))
+    omega0 = np.sqrt(k_n * (m1 + m2) / (m1 * m2))
+    ln_e = np.log(0.5)
+    cases = [("sliding throughout (mu_g 0.1, grazing b = 0.8), undamped", 0.0, 0.1, 0.8),
+             ("sliding throughout, damped (e ~ 0.5)", 1.0, 0.1, 0.8),
+             ("stick then slip (mu_g 0.5, b = 0.5), undamped", 0.0, 0.5, 0.5),
+             ("stick then slip, damped", 1.0, 0.5, 0.5),
+             ("sticking throughout (mu_g 5), damped", 1.0, 5.0, 0.5)]
+    rows = []
+    for label, damp, mu, b in cases:
+        g = damp * 2 * omega0 * (-ln_e) / np.sqrt(np.pi**2 + ln_e**2)
+        dt = np.pi / omega0 / 400
+        n = int(3 * np.pi / omega0 / dt) + int(2e-3 * r1 / v0 / dt) + 20
+        work = WORK / "collisions" / re.sub(r"[^a-z0-9]+", "_", label.lower())
+        work.mkdir(parents=True, exist_ok=True)
+        x1, y1 = -(r1 + r2) * np.sqrt(1 - b**2) - 1e-3 * r1, b * (r1 + r2)
+        cmd = ["stdbuf", "-o0", "liggghts", "-in", str(REPO_ROOT / "inputs" / "liggghts" / "two_floes.liggghts"),
+               "-log", "log.liggghts"]
+        for k, v in dict(x1=x1, y1=y1, d1=2 * r1, d2=2 * r2, k_n=k_n, k_t=k_t, gamma_n=g, mu_g=mu, dt=dt, v0=v0,
+                         n_steps=n).items():
+            cmd += ["-var", k, repr(float(v))]
+        out = subprocess.run(cmd, cwd=work, capture_output=True, text=True).stdout
+        lig = np.array([float(x) for x in re.search(r"^RESULT (.*)$", out, re.M).group(1).split()])[2:]
+        lmp_cmd = lammps_run.command(REPO_ROOT / "tests" / "decks" / "two_floes.lmp", {
+            "inputs": str(REPO_ROOT / "inputs"), "r1": r1, "r2": r2, "v0": v0, "b": b, "e_n": g,
+            "damping": "mass_velocity", "x_gamma_t": 0.0, "mu_g": mu, "stiffness_scale": k_n / 2.5e9,
+            "dt_safety": dt / (np.pi * np.sqrt(m1 / 2 / k_n)), "n_steps": n})
+        subprocess.run(lmp_cmd, cwd=work, check=True, capture_output=True)
+        frames = read_custom_dump(work / "state.dump")
+        last = {c: column(frames, c)[1][-1] for c in ("vx", "vy", "omegaz")}
+        lmp = np.array([last["vx"][0], last["vy"][0], last["vx"][1], last["vy"][1], *last["omegaz"]])
+        rows.append({"case": label, "max_rel_difference": float(np.max(np.abs(lig - lmp)) / np.max(np.abs(lmp)))})
+    return rows
+
+
 def main():
+    if "--collisions-only" in sys.argv:
+        coll = binary_collisions()
+        (HERE / "collisions.json").write_text(json.dumps(coll, indent=2))
+        write_report(pd.read_json(HERE / "results.json"))
+        return
     if shutil.which("liggghts") is None:
         sys.exit("liggghts not found: apt-get install liggghts (Debian package, 3.8.0)")
     rows = []
@@ -136,6 +186,7 @@ def main():
             print(rows[-2], rows[-1], flush=True)
     df = pd.DataFrame(rows)
     (HERE / "results.json").write_text(df.to_json(orient="records", indent=2))
+    (HERE / "collisions.json").write_text(json.dumps(binary_collisions(), indent=2))
     write_report(df)
 
 
@@ -166,17 +217,25 @@ def write_report(df: pd.DataFrame):
     d_mu = (lig.mu.to_numpy() - lmp.mu.to_numpy()).mean() / lmp.mu.mean()
     d_p = (lig.p_c_Pa.to_numpy() - lmp.p_c_Pa.to_numpy()).mean() / lmp.p_c_Pa.mean()
     d_g = (lig.gamma_dot_per_s.to_numpy() - lmp.gamma_dot_per_s.to_numpy()).mean() / lmp.gamma_dot_per_s.mean()
+    coll_path = HERE / "collisions.json"
+    if coll_path.exists():
+        lines += ["", "## Binary collisions with the same law", "",
+                  "Two floes (r = 2 m and 3 m, 1 m/s) in both engines, same dt; largest relative difference of the "
+                  "final velocities and spins:", "", "| collision | max relative difference |", "| --- | --- |"]
+        lines += [f"| {c['case']} | {c['max_rel_difference']:.1e} |" for c in json.loads(coll_path.read_text())]
     lines += ["", "## Reading", "",
               f"Averaged over packs and theta, LIGGGHTS differs from LAMMPS by {100 * d_p:+.1f} % in p^c, "
               f"{100 * d_mu:+.1f} % in mu and {100 * d_g:+.0f} % in gamma_dot. The pressure agrees within the "
               "statistical error; where mu and gamma_dot do not, they move together (less shear resistance, faster "
               "shear), which points at the frictional part of the contact rather than at the forcing or the "
-              "stress measurement. Which detail differs is not yet identified; the candidates are the normal force "
-              "the Coulomb cap uses (LAMMPS: spring plus damping), how the tangential spring is rotated into the "
-              "contact plane as the contact turns, and the older `fix rigid` of LIGGGHTS for the top body. In creep "
+              "stress measurement. The binary collisions above locate it: contacts that slide throughout are identical "
+              "in the two engines to round-off, damped or not, so the normal law, the damping and the Coulomb cap "
+              "match; as soon as a contact sticks, the results part by a few 1e-3 per collision. The elastic "
+              "tangential spring (how its displacement history is accumulated and turned with the contact) is "
+              "implemented differently, and a dense pack, whose contacts mostly stick, shows it as a few per cent "
+              "less shear resistance in LIGGGHTS. In creep "
               "(theta = 18 deg) gamma_dot is a small difference of large fluctuations and its relative error is "
-              "large. A binary-collision comparison of the two engines' tangential impulse is the next step to "
-              "pin the difference down.", "", "Raw numbers: `results.json`."]
+              "large.", "", "Raw numbers: `results.json`, `collisions.json`."]
     (HERE / "README.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -114,11 +114,18 @@ def rapid_regime(rows):
 
 
 def main():
+    if "--report-only" in sys.argv:
+        write_report(json.loads((HERE / "results.json").read_text()))
+        return
     rows: list[dict] = []
     dt_sweep(rows)
     rapid_regime(rows)
     highest_pressure_widest_fsd(rows)
     (HERE / "results.json").write_text(json.dumps(rows, indent=2, default=float))
+    write_report(rows)
+
+
+def write_report(rows):
     cols = ["check", "dt_safety", "status", "mu", "p_c_Pa", "v_top_mean", "inertial_number", "max_overlap_over_r", "cpu_s"]
     lines = ["# Stability of the shear cell", "",
              "Made by `make bench-stability` (`.venv/bin/python bench/stability/run.py`). The fast checks run with "
@@ -133,7 +140,19 @@ def main():
             cells.append(f"{v:.4g}" if isinstance(v, float) else str(v))
         lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "max_overlap_over_r: the largest overlap of any contact over the radius of its smaller floe, over "
-              "all contact frames of the run.", "", "Raw numbers: `results.json`."]
+              "all contact frames of the run.", "",
+              "## Reading", "",
+              "- Time step: the dense flowing cell runs stably up to dt = 0.3 t_c with mu and p^c within their "
+              "noise of the dt = 0.01 t_c value; at 0.5 t_c the blow-up guard stops the run after a few dozen "
+              "steps with its diagnosis. The pre-flight limit is set below, at 0.2 t_c.",
+              "- Rapid regime (theta to 45 deg, I up to ~0.85): stable, but the largest overlaps reach ~40 % of "
+              "the smaller floe's radius at the quick fidelity's stiffness number 800: collisions at tens of m/s "
+              "overlap by v sqrt(m_eff/k_n), which a stiffness number set by the confining pressure does not "
+              "bound. Rapid-regime points need a stiffer contact (standard or paper fidelity) for small overlaps.",
+              "- Highest pressure on the widest FSD at faithful stiffness (k_n = E h, ~3600 floes of 2-700 m): "
+              "stable, largest overlap below 1 % of a radius. Its 8 s of simulated time check stability only: "
+              "the top body is still compacting the pack (p^c well below the 60 kPa target).",
+              "", "Raw numbers: `results.json`."]
     (HERE / "README.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
