@@ -48,7 +48,7 @@ def _against_I(df: pd.DataFrame, y: str):
 def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
     fig, ax, d, grid = _against_I(df, "mu")
     if grid is not None:
-        if fit_result.get("status") == "ok":
+        if fit_result.get("status", "").startswith("ok"):
             args = [fit_result[k] for k in ("mu_0", "mu_inf", "I_0")]
             lo, hi = fit.confidence_band(rheologies.mu_of_I, fit_result, grid)
             ax.fill_between(grid, lo, hi, color="0.6", alpha=0.35, label="95 % band")
@@ -71,7 +71,7 @@ def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str) -> None:
     if grid is not None:
         for key, model, style in (("linear", rheologies.phi_linear, "k-"), ("tanh", rheologies.phi_tanh, "k--")):
             res = fits.get(key, {})
-            if res.get("status") == "ok":
+            if res.get("status", "").startswith("ok"):
                 p = [res[k] for k in res["parameters"]]
                 lo, hi = fit.confidence_band(model, res, grid)
                 ax.fill_between(grid, lo, hi, color="0.6", alpha=0.25)

@@ -25,7 +25,13 @@ def _fit(model, names, x, y, sigma, p0, bounds) -> dict:
     popt, pcov = optimize.curve_fit(model, x, y, p0=p0, sigma=sigma, absolute_sigma=False,
                                     bounds=bounds, maxfev=20000)
     resid = (y - model(x, *popt)) / sigma
-    out = {"status": "ok", "n_points": int(n),
+    lo, hi = bounds
+    at_bound = [name for name, v, a, b in zip(names, popt, lo, hi)
+                if np.isclose(v, a, rtol=1e-6, atol=1e-12) or np.isclose(v, b, rtol=1e-6, atol=1e-12)]
+    status = "ok" if not at_bound else (
+        f"ok, but {', '.join(at_bound)} at the bound of the search: the data do not constrain "
+        f"{'it' if len(at_bound) == 1 else 'them'} (flat or too narrow in I)")
+    out = {"status": status, "n_points": int(n), "parameters_at_bound": at_bound,
            "reduced_chi2": float(np.sum(resid**2) / (n - k)),
            "covariance": pcov.tolist(), "parameters": list(names)}
     for name, val, se in zip(names, popt, np.sqrt(np.diag(pcov))):

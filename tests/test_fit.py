@@ -51,3 +51,14 @@ def test_too_few_points_are_reported_not_fitted():
     df.loc[df.index[0], "inertial_number"] = -1e-4  # a point with V_top < 0 has no I
     res = fit.fit_mu_of_I(df)
     assert res["status"].startswith("not fitted") and res["n_excluded"] == 1
+
+
+
+def test_unconstrained_parameters_are_reported_at_the_bounds():
+    """mu growing linearly in I has no plateau: mu_inf runs to the search bound and the
+    status says the data do not constrain it."""
+    I = np.logspace(-3, 0, 20)
+    df = pd.DataFrame({"inertial_number": I, "mu": 0.3 + 5.0 * I, "mu_se": np.full(20, 0.01)})
+    res = fit.fit_mu_of_I(df)
+    assert "mu_inf" in res["parameters_at_bound"]
+    assert res["status"].startswith("ok, but") and "do not constrain" in res["status"]

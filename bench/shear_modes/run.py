@@ -89,7 +89,7 @@ def report(df: pd.DataFrame):
                              label=f"{mode}" + (" (quasi-static)" if qs else ""))
     grid = np.logspace(-4, 0, 100)
     for res, style, name in ((wall_fit, "k-", "wall fit"), (le_fit, "k--", "Lees-Edwards fit")):
-        if res.get("status") == "ok":
+        if res.get("status", "").startswith("ok"):
             axes[0].plot(grid, rheologies.mu_of_I(grid, res["mu_0"], res["mu_inf"], res["I_0"]), style, label=name)
     for ax, yl in zip(axes, (r"$\mu$", r"$\phi$")):
         ax.set_xscale("log")
@@ -126,7 +126,7 @@ def report(df: pd.DataFrame):
                      f"{usable.inertial_number.min():.2g} - {usable.inertial_number.max():.2g} | {cost:.0f} |")
     lines += ["", "## Fits", ""]
     for name, res in (("wall (flowing points)", wall_fit), ("Lees-Edwards", le_fit)):
-        if res.get("status") == "ok":
+        if res.get("status", "").startswith("ok"):
             lines.append(f"- {name}: mu_0 = {res['mu_0']:.3f} ± {res['mu_0_se']:.3f}, mu_inf = {res['mu_inf']:.3f} ± "
                          f"{res['mu_inf_se']:.3f}, I_0 = {res['I_0']:.3g} ± {res['I_0_se']:.2g} ({res['n_points']} points)")
         else:
