@@ -59,3 +59,10 @@ def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra:
                    out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
     return {"log": run.log_text, "wall_s": time.perf_counter() - t0,
             "cell": json.loads((out / "cell.json").read_text())}
+
+
+def write_markdown(folder: Path, lines: list[str]) -> None:
+    """Write a benchmark's README.md and echo it."""
+    text = "\n".join(lines) + "\n"
+    (folder / "README.md").write_text(text)
+    print(text, end="")

@@ -24,21 +24,28 @@ def _snakemake(workdir, *args):
     return subprocess.run(cmd, capture_output=True, text=True, env=env)
 
 
-@pytest.mark.workflow
-def test_smallest_config_end_to_end(tmp_path):
+def _run_and_check_contract(tmp_path, config_file: str, name: str, n_rows: int):
+    """Run a .test config through the local profile; check the output contract; return results dir and table."""
     proc = _snakemake(tmp_path, "--profile", str(REPO / "profiles" / "local"),
-                      "--configfile", str(REPO / ".test" / "config.yaml"))
+                      "--configfile", str(REPO / ".test" / config_file))
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
-    results = tmp_path / "results" / "test"
+    results = tmp_path / "results" / name
     df = pd.read_csv(results / "rheology.csv")
     assert set(RHEOLOGY_COLUMNS) <= set(df.columns)
-    assert len(df) == 2 * 3  # versions A and B, 3 theta steps
+    assert len(df) == n_rows
     for version in ("A", "B"):
         mu = json.loads((results / f"version~{version}" / "mu_I_fit.json").read_text())
         phi = json.loads((results / f"version~{version}" / "phi_I_fit.json").read_text())
         assert {"status", "n_points"} <= set(mu) and {"linear", "tanh"} <= set(phi)
-        for name in FIGURES:
-            assert (results / f"version~{version}" / name).stat().st_size > 10_000
+        for figure in FIGURES:
+            assert (results / f"version~{version}" / figure).stat().st_size > 10_000
+    return results, df
+
+
+@pytest.mark.workflow
+def test_smallest_config_end_to_end(tmp_path):
+    results, df = _run_and_check_contract(tmp_path, "config.yaml", "test", 2 * 3)  # versions A, B x 3 theta steps
+    assert set(df.shear_mode) == {"wall"}
     # One LAMMPS log kept per LAMMPS run; version B ran the drag fix, version A did not.
     shear = results / "shear" / "alpha~1.5" / "beta~10" / "p~6000"
     assert "fix ocean_drag mobile floe/drag" in (shear / "version~B" / "log.lammps").read_text()
@@ -48,16 +55,9 @@ def test_smallest_config_end_to_end(tmp_path):
 
 @pytest.mark.workflow
 def test_lees_edwards_mode_end_to_end(tmp_path):
-    proc = _snakemake(tmp_path, "--profile", str(REPO / "profiles" / "local"),
-                      "--configfile", str(REPO / ".test" / "lees_edwards.yaml"))
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
-    results = tmp_path / "results" / "test_lees_edwards"
-    df = pd.read_csv(results / "rheology.csv")
-    assert set(RHEOLOGY_COLUMNS) <= set(df.columns) and set(df.shear_mode) == {"lees_edwards"}
-    assert len(df) == 2 * 2  # versions A and B, 2 target inertial numbers
-    for version in ("A", "B"):
-        for name in FIGURES:
-            assert (results / f"version~{version}" / name).stat().st_size > 10_000
+    # versions A and B x 2 target inertial numbers
+    results, df = _run_and_check_contract(tmp_path, "lees_edwards.yaml", "test_lees_edwards", 2 * 2)
+    assert set(df.shear_mode) == {"lees_edwards"}
     log_b = (results / "shear" / "alpha~1.5" / "beta~10" / "p~6000" / "version~B" / "log.lammps").read_text()
     assert "floe/drag rho_w 1027.0 cdw 0.005 shear" in log_b  # ocean moving with the mean shear
 

@@ -18,10 +18,11 @@ import pandas as pd  # noqa: E402
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
+from common import write_markdown  # noqa: E402
+
 from floerheo import fidelity  # noqa: E402
 
 QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "gamma_dot_per_s": "gamma_dot_se", "phi": "phi_se"}
-# Cost of the faithful (paper) contact, by the measured scaling of steps with stiffness.
 
 
 def summarise(runs: pd.DataFrame) -> pd.DataFrame:
@@ -174,8 +175,7 @@ def main():
               "and the stiffness rule is a fixed stiffness number k_n/(p h): both dimensionless, so a level carries "
               "to other pressures and floe sizes.", "", "Raw data: `work/runs.csv` (not committed), `summary.csv`, "
               "`results.csv`."]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":

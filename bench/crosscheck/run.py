@@ -22,7 +22,7 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import make_cfg, prepared, timed_shear  # noqa: E402
+from common import make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import blocking, config, contact, dumps  # noqa: E402
 from floerheo.lammps_run import REPO_ROOT  # noqa: E402
@@ -236,8 +236,7 @@ def write_report(df: pd.DataFrame):
               "less shear resistance in LIGGGHTS. In creep "
               "(theta = 18 deg) gamma_dot is a small difference of large fluctuations and its relative error is "
               "large.", "", "Raw numbers: `results.json`, `collisions.json`."]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":

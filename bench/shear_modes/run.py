@@ -24,7 +24,7 @@ import pandas as pd  # noqa: E402
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared  # noqa: E402
+from common import loop_times, make_cfg, prepared, write_markdown  # noqa: E402
 
 from floerheo import config, fit, lees_edwards, reduce, rheologies, shear  # noqa: E402
 
@@ -146,8 +146,7 @@ def report(df: pd.DataFrame):
               "but every point it makes is usable; the wall-driven cell is cheap per step but most of its "
               "theta steps creep and give no point on the flowing curve.",
               "", "Raw numbers: `results.csv`."]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared, timed_shear  # noqa: E402
+from common import loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import config  # noqa: E402
 
@@ -63,8 +63,7 @@ def main():
               "`output.frames_per_window` says; `output.contact_frames: false` drops the contact frames and takes "
               "the contact stress from the layer's summed stress/atom time series instead.", "",
              "Raw numbers: `results.json`."]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared, timed_shear  # noqa: E402
+from common import loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import config, dumps, reduce  # noqa: E402
 from floerheo.lammps_run import LammpsError  # noqa: E402
@@ -153,8 +153,7 @@ def write_report(rows):
               "stable, largest overlap below 1 % of a radius. Its 8 s of simulated time check stability only: "
               "the top body is still compacting the pack (p^c well below the 60 kPa target).",
               "", "Raw numbers: `results.json`."]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":

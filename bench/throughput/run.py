@@ -21,7 +21,7 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared, timed_shear  # noqa: E402
+from common import loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import config  # noqa: E402
 from floerheo.lammps_run import lmp_executable  # noqa: E402
@@ -138,8 +138,7 @@ def write_report(result):
         "",
         "Raw numbers: `results.json`.",
     ]
-    (HERE / "README.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_markdown(HERE, lines)
 
 
 if __name__ == "__main__":
