@@ -22,14 +22,22 @@ def _save(fig, path):
     tmp.replace(path)
 
 
+MODE_MARKERS = {"wall": "o", "lees_edwards": "s"}
+
+
 def _markers(ax, df, x, y, label_by="beta", xerr=None, yerr=None):
-    """Dense points filled, quasi-static points hollow; one colour per ``label_by`` value."""
+    """Dense points filled, quasi-static points hollow; one colour per ``label_by`` value and,
+    when a table holds both shear modes, one marker per mode (circles wall, squares Lees-Edwards)."""
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(df[label_by].nunique(), 1)))
+    modes = df.shear_mode if "shear_mode" in df else pd.Series("wall", index=df.index)
+    several = modes.nunique() > 1
     for c, (val, d) in zip(colours, df.groupby(label_by)):
-        for qs, dd in d.groupby("quasi_static"):
+        for (mode, qs), dd in d.groupby([modes.loc[d.index], d.quasi_static.astype(bool)]):
             ax.errorbar(dd[x], dd[y], xerr=None if xerr is None else dd[xerr], yerr=None if yerr is None else dd[yerr],
-                        fmt="o", ms=5, mfc="none" if qs else c, mec=c, ecolor=c, alpha=0.85, lw=0.8,
-                        label=f"{label_by} = {val:g}" + (" (quasi-static)" if qs else ""))
+                        fmt=MODE_MARKERS.get(mode, "o"), ms=5, mfc="none" if qs else c, mec=c, ecolor=c,
+                        alpha=0.85, lw=0.8,
+                        label=f"{label_by} = {val:g}" + (f", {mode}" if several else "")
+                        + (" (quasi-static)" if qs else ""))
 
 
 def _against_I(df: pd.DataFrame, y: str):

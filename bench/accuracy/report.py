@@ -91,7 +91,7 @@ def main():
     fr = per.iloc[front].sort_values("cpu_s")
     ax.plot(fr.cpu_s, 100 * fr.mu_rel_error, "r-", lw=0.8, label="Pareto front")
     ax.set_xscale("log")
-    ax.set_xlabel("CPU time per run (3 theta steps) [s]")
+    ax.set_xlabel(f"CPU time per run ({runs.theta_deg.nunique()} theta steps) [s]")
     ax.set_ylabel(r"mean $|\Delta\mu| / \mu_{ref}$ [%]  (bars: noise, 1 s.e.)")
     ax.set_title(r"accuracy against cost; $\alpha$ = 1.8, $\beta$ = 20 m, p = 6 kPa, version A")
     ax.legend(fontsize=8)
@@ -108,8 +108,8 @@ def main():
         "Made by `make bench-accuracy` (`bench/accuracy/run.py`, then `report.py`) on the project's 2-core machine.",
         "",
         "**Set-up.** The default config's largest floe set (alpha = 1.8, beta = 20 m, S_tot = 400^2 m^2, d_min = 6 m,",
-        "~540 floes), p = 6 kPa, version A, three theta steps run one after the other in each run: 18 deg (creep),",
-        "21 deg (intermittent, dense) and 24 deg (flowing). Each setting is run on "
+        "~540 floes), p = 6 kPa, version A, five theta steps run one after the other in each run: 18 deg (creep),",
+        "21 and 24 deg (intermittent, dense flow), 27 and 30 deg (flowing, I ~ 0.1-0.3). Each setting is run on "
         f"{n_rep} independent floe placements (replicas).",
         "**Reference**: the stiffest, smallest-step, longest setting that fits this machine: stiffness number",
         "k_n/(p h) = 8333 (k_n = 1e-2 E h), dt = 0.01 t_c, spin-up 100 s and window 600 s per theta step.",

@@ -2,9 +2,9 @@
 factor, averaging window, size cut-off, system size).
 
 Each run is one shear run of the default config's largest floe set (alpha 1.8,
-beta 20 m) at p = 6 kPa, version A, through three theta steps that span the
-regimes of the cell: 18 deg (creep), 21 deg (intermittent, dense), 24 deg
-(flowing). Every setting is run on independent floe placements (replicas); the
+beta 20 m) at p = 6 kPa, version A, through five theta steps that span the
+regimes of the cell: 18 deg (creep), 21 and 24 deg (intermittent, dense flow),
+27 and 30 deg (flowing, I ~ 0.1-0.3). Every setting is run on independent floe placements (replicas); the
 reference is the stiffest, smallest-step, longest setting that fits this
 machine. Results go to work/runs.csv; report.py turns them into README.md.
 
@@ -31,7 +31,7 @@ from floerheo import config, fidelity, reduce  # noqa: E402
 
 WORK = HERE / "work"
 ALPHA, BETA, PRESSURE = 1.8, 20.0, 6000.0
-THETA = {"theta_start_deg": 18.0, "theta_stop_deg": 24.0, "theta_step_deg": 3.0}
+THETA = {"theta_start_deg": 18.0, "theta_stop_deg": 30.0, "theta_step_deg": 3.0}
 
 REFERENCE = {"numerics": {"stiffness_scale": 1e-2, "stiffness_number": None, "dt_safety": 0.01},
              "shear": {"spinup_s": 100.0, "window_s": 600.0}}
