@@ -5,7 +5,6 @@ import re
 import numpy as np
 from numpy.testing import assert_allclose
 
-from floerheo import dumps
 
 from .conftest import DECKS, run_lmp
 
