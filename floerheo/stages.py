@@ -42,7 +42,8 @@ def reduce_group(cfg, group, shear_dir, fsd_json, steps_csv, profiles_csv):
     info = json.loads(Path(fsd_json).read_text())
     mode = lees_edwards if cfg["shear_mode"] == "lees_edwards" else reduce
     steps, profiles = mode.reduce_run(shear_dir, info, cfg)
-    meta = {"shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m, "pressure_target_Pa": group.pressure_Pa,
+    meta = {"shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m,
+            "pressure_target_Pa": group.pressure_Pa,
             "version": group.version, "n_floes": info["n_floes"],
             "d_a_m": info["d_a_closed_form_m"] or info["d_a_sample_m"], "d_a_sample_m": info["d_a_sample_m"],
             "size_span": info["size_span"], "stiffness_scale": contact.stiffness_scale(cfg, group.pressure_Pa),

@@ -26,7 +26,10 @@ def test_inverse_cdf_sample_follows_the_tapered_power_law():
     dist = fsd.TaperedPowerLaw(1.4, 30.0, 1.0, 600.0)
     r = dist.sample(np.random.default_rng(3), 20000)
     norm = integrate.quad(dist.pdf_unnormalised, 1.0, 600.0, limit=200)[0]
-    cdf = lambda x: np.array([integrate.quad(dist.pdf_unnormalised, 1.0, xi, limit=200)[0] / norm for xi in np.atleast_1d(x)])  # noqa: E731
+    def cdf(x):
+        return np.array([integrate.quad(dist.pdf_unnormalised, 1.0, xi, limit=200)[0] / norm
+                         for xi in np.atleast_1d(x)])
+
     # Kolmogorov-Smirnov against the exact CDF: the sample must not be rejected at 1 %.
     assert stats.kstest(r, cdf).pvalue > 0.01
     assert r.min() >= 1.0 and r.max() <= 600.0

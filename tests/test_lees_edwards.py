@@ -18,7 +18,8 @@ def le_run(tmp_path_factory):
     prepare.write_floe_set(cfg, 1.5, 10.0, d / "floes.csv", d / "fsd.json")
     prepare.prepare_pack(cfg, d / "floes.csv", d / "fsd.json", d / "prepared.data", d / "prep.log")
     group = config.RunGroup(1.5, 10.0, 6000.0, "B")
-    lees_edwards.run_shear(cfg, group, d / "floes.csv", d / "fsd.json", d / "prepared.data", d / "run", d / "run" / "log.lammps")
+    lees_edwards.run_shear(cfg, group, d / "floes.csv", d / "fsd.json", d / "prepared.data", d / "run",
+                           d / "run" / "log.lammps")
     steps, profiles = lees_edwards.reduce_run(d / "run", json.loads((d / "fsd.json").read_text()), cfg)
     return cfg, d, steps, profiles
 

@@ -9,7 +9,8 @@ from floerheo import config, fsd, packing
 
 
 def _radii(total_area, alpha=1.4, beta=20.0, d_min=2.0, kind="tapered_power_law"):
-    cfg = config.validate({"name": "t", "sweep": {"alpha": [alpha], "beta_m": [beta], "pressure_Pa": [1], "version": ["A"]},
+    cfg = config.validate({"name": "t",
+                           "sweep": {"alpha": [alpha], "beta_m": [beta], "pressure_Pa": [1], "version": ["A"]},
                            "fsd": {"total_area_m2": total_area, "d_min_m": d_min, "kind": kind, "uniform_d0_m": 10.0}})
     return fsd.floe_set_radii(cfg, alpha, beta)[0]
 
