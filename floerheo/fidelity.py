@@ -13,9 +13,10 @@ from __future__ import annotations
 import copy
 
 LEVELS = {
-    # The demo's: ~30x cheaper than 'standard'-like references, mu within a few per cent (see the report).
+    # The demo's: ~100x cheaper than paper; mu low by ~12 % where the cell flows (bench/accuracy).
     "quick": {"numerics": {"stiffness_number": 800.0, "dt_safety": 0.02},
               "shear": {"spinup_s": 100.0, "window_s": 300.0}},
+    # mu within ~2 % of the reference, ~35x cheaper than paper.
     "standard": {"numerics": {"stiffness_number": 2500.0, "dt_safety": 0.02},
                  "shear": {"spinup_s": 100.0, "window_s": 600.0}},
     # The published set-up: faithful stiffness.

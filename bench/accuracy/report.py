@@ -164,12 +164,16 @@ def main():
               f"{paper_cpu / q.loc['standard', 'cpu_s']:.0f}x faster than `paper` (extrapolated: steps grow as "
               "sqrt(k_n), and with the simulated time), at the mu errors above against the reference.",
               "",
-              "**Reading.** With two replicas and 300-600 s windows the noise on mu is ~3 % per point; at this "
-              "level neither the stiffness (down to a stiffness number of 250) nor the time step (up to 0.1 t_c) "
-              "nor the window length moves mu beyond its noise. The system size does (S_tot = 250^2 m^2: +8.5 % "
-              "in mu, a finite-size effect of ~200 floes), and the size cut-off moves p^c and gamma_dot beyond "
-              "their noise (d_min = 10 m: fewer small floes, a stiffer, slower pack). `standard` buys ~1 % on mu "
-              "for ~3x the cost of `quick`; resolving differences below 3 % needs more replicas, not other knobs.",
+              "**Reading.** Noise on mu is ~2-3 % per point (two replicas, 300-600 s windows). In creep and "
+              "dense flow (18-24 deg) no knob at the values tried moves mu beyond its noise. Where the cell flows "
+              "(27-30 deg, I ~ 0.1-0.3) the knobs show: a softer contact (stiffness number 833 and 250) makes the "
+              "pack flow faster (gamma_dot up to +50 %) and looser (phi down by 0.015-0.03) at the same stress; "
+              "a shorter window gives a lower gamma_dot and a higher phi, because the stress-controlled cell is "
+              "still accelerating at these angles, so the window length is part of the measurement there; the "
+              "size cut-off (d_min = 10 m) slows the flow at every angle; the smaller system (S_tot = 250^2 m^2, "
+              "~200 floes) shifts everything at 30 deg. Together (`quick`) they lower mu by ~12 % at 27-30 deg: "
+              "quick is for the shape of the results, `standard` (within 2 % on mu, 35x cheaper than paper) for "
+              "numbers. dt up to 0.1 t_c costs little (one point of five beyond noise).",
               "",
               "The time-step rule is dt = dt_safety x t_c with t_c = pi sqrt(m_eff / k_n) of the two smallest floes, "
               "and the stiffness rule is a fixed stiffness number k_n/(p h): both dimensionless, so a level carries "
