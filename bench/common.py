@@ -47,14 +47,19 @@ def loop_times(log_text: str) -> list[tuple[float, int, int]]:
             for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log_text)]
 
 
+LEAN_OUTPUTS = ["timeseries.txt", "cell.json"]
+
+
 def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra: dict | None = None,
-                mpi_tasks: int = 1) -> dict:
-    """Run the shear deck once; return its log, outputs and wall time."""
+                mpi_tasks: int = 1, publish: list[str] | None = None) -> dict:
+    """Run the shear deck once; return its log, outputs and wall time. ``publish``: the
+    outputs to keep (default: all the config asks for; a run whose ``extra`` changes the
+    theta steps or dumps should name its own, e.g. LEAN_OUTPUTS)."""
     out.mkdir(parents=True, exist_ok=True)
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = {**shear.shear_variables(cfg, group, radii), **(extra or {}), "data_in": "prepared.data"}
     t0 = time.perf_counter()
-    names = shear.output_names(cfg) if "n_theta" not in (extra or {}) else ["timeseries.txt", "cell.json"]
+    names = shear.output_names(cfg) if publish is None else publish
     run = run_deck(INPUTS_DIR / "shear_wall.lmp", variables, {n: out / n for n in names},
                    out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
     return {"log": run.log_text, "wall_s": time.perf_counter() - t0,

@@ -90,17 +90,27 @@ def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
     return pd.DataFrame(rows), profile
 
 
-def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
-    """Contact stress of the sheared layer from the time series' summed stress/atom [Pa].
+def layer_thickness_m(L_x2_m, cell: dict):
+    """Height of the sheared layer: frozen line to the top body's lower line, which moves
+    with the top body (L_x2 - L_x2_0 is its displacement) [m]."""
+    return cell["y_top_m"] - cell["y_frozen_m"] + np.asarray(L_x2_m) - cell["L_x2_0_m"]
+
+
+def stress_from_layer_sums(S_xx, S_yy, S_xy, area_m2, h: float) -> pd.DataFrame:
+    """Contact stress [Pa] from the layer's summed per-floe stress/atom S [N m].
 
     LAMMPS stores S_xy = -(1/2) sum r_x f_y only, so the shear stress here is
     sigma_21 = sum f_2 l_1 / V, which differs from the spec's sigma_12 by twice
     the antisymmetric part (below 1 % of tau^c in the default sweep, see
     tau_c_antisym_Pa of a run with contact frames)."""
-    thick = cell["y_top_m"] - cell["y_frozen_m"] + win.L_x2_m.to_numpy() - cell["L_x2_0_m"]
-    area = cell["L_x1_m"] * thick
-    s11, s22, s21 = (win[c].to_numpy() / area / h for c in ("S_xx_Nm", "S_yy_Nm", "S_xy_Nm"))
+    s11, s22, s21 = (np.asarray(S) / area_m2 / h for S in (S_xx, S_yy, S_xy))
     return pd.DataFrame({"p_c_Pa": -(s11 + s22) / 2, "tau_c_Pa": s21, "sigma_c_11_Pa": s11, "sigma_c_22_Pa": s22})
+
+
+def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
+    """Contact stress of the sheared layer from the time series' summed stress/atom [Pa]."""
+    area = cell["L_x1_m"] * layer_thickness_m(win.L_x2_m.to_numpy(), cell)
+    return stress_from_layer_sums(win.S_xx_Nm, win.S_yy_Nm, win.S_xy_Nm, area, h)
 
 
 def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):

@@ -22,9 +22,9 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
+from common import LEAN_OUTPUTS, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
-from floerheo import blocking, config, contact, dumps  # noqa: E402
+from floerheo import blocking, config, contact, dumps, reduce  # noqa: E402
 from floerheo.lammps_run import REPO_ROOT  # noqa: E402
 
 WORK = HERE / "work"
@@ -65,9 +65,8 @@ def liggghts_data(prepared_data: Path, out: Path, areal_density: float) -> None:
 
 def window_stats(phase, v_top, thickness, s_xx, s_yy, s_xy, L_x1, h):
     w = phase == 1
-    area = L_x1 * thickness[w]
-    s11, s22, s21 = s_xx[w] / area / h, s_yy[w] / area / h, s_xy[w] / area / h
-    p = -(s11 + s22) / 2
+    st = reduce.stress_from_layer_sums(s_xx[w], s_yy[w], s_xy[w], L_x1 * thickness[w], h)
+    p, s21 = st.p_c_Pa.to_numpy(), st.tau_c_Pa.to_numpy()
     gdot = v_top[w] / (thickness[w])  # the sheared layer's rate (both engines alike)
     return {"mu": s21.mean() / p.mean(), "mu_se": blocking.ratio_standard_error(s21, p),
             "p_c_Pa": p.mean(), "p_c_se": blocking.block_standard_error(p),
@@ -77,10 +76,11 @@ def window_stats(phase, v_top, thickness, s_xx, s_yy, s_xy, L_x1, h):
 def run_lammps(cfg, pack, theta, gamma_n, out):
     run = timed_shear(cfg, pack, out, config.RunGroup(ALPHA, BETA, PRESSURE, "A"),
                       extra={"theta_start": theta, "n_theta": 1, "damping": "mass_velocity", "e_n": gamma_n,
-                             "x_gamma_t": 0.0, "neighbor_style": "bin", "dump_frames": 0, "dump_contacts": 0})
+                             "x_gamma_t": 0.0, "neighbor_style": "bin", "dump_frames": 0, "dump_contacts": 0},
+                      publish=LEAN_OUTPUTS)
     cell = run["cell"]
     ts = dumps.read_timeseries(out / "timeseries.txt")
-    thickness = cell["y_top_m"] - cell["y_frozen_m"] + ts.L_x2_m.to_numpy() - cell["L_x2_0_m"]
+    thickness = reduce.layer_thickness_m(ts.L_x2_m.to_numpy(), cell)
     stats = window_stats(ts.phase.to_numpy(), ts.v_top_m_s.to_numpy(), thickness, ts.S_xx_Nm.to_numpy(),
                          ts.S_yy_Nm.to_numpy(), ts.S_xy_Nm.to_numpy(), cell["L_x1_m"], cfg["floe"]["thickness_m"])
     return stats, cell

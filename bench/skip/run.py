@@ -14,7 +14,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
+from common import LEAN_OUTPUTS, loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import config  # noqa: E402
 
@@ -43,7 +43,7 @@ def main():
         times = []
         for rep in range(REPEATS):
             run = timed_shear(cfg, pack, WORK / f"case{len(rows)}_{rep}", config.RunGroup(1.8, 20.0, 6000.0, version),
-                              extra={**LEAN, "frames_per_window": 30, **extra})
+                              extra={**LEAN, "frames_per_window": 30, **extra}, publish=LEAN_OUTPUTS)
             seconds, steps, atoms = loop_times(run["log"])[-1]  # the averaging window
             times.append(seconds)
         rows.append({"case": label, "asked_for_by": asked, "window_s_cpu": min(times), "steps": steps, "floes": atoms})

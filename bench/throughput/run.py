@@ -21,7 +21,7 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
+from common import LEAN_OUTPUTS, loop_times, make_cfg, prepared, timed_shear, write_markdown  # noqa: E402
 
 from floerheo import config  # noqa: E402
 from floerheo.lammps_run import lmp_executable  # noqa: E402
@@ -62,7 +62,7 @@ def shear_cell(label, alpha, beta, cfg_sections, neighbor, mpi_tasks=1) -> dict:
     group = config.RunGroup(alpha, beta, cfg["sweep"]["pressure_Pa"][0], "A")
     run = timed_shear(cfg, pack, WORK / label / f"shear_{neighbor}_{mpi_tasks}", group,
                       extra={"theta_start": 24.0, "n_theta": 1, "frames_per_window": 4, "timeseries_per_window": 10,
-                             "dump_frames": 0, "dump_contacts": 0}, mpi_tasks=mpi_tasks)
+                             "dump_frames": 0, "dump_contacts": 0}, mpi_tasks=mpi_tasks, publish=LEAN_OUTPUTS)
     dt = run["cell"]["dt_s"]
     # Spin-up then window: time the window (a dense sheared state).
     seconds, steps, atoms = loop_times(run["log"])[-1]
