@@ -12,12 +12,49 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy import integrate
+from scipy import integrate, special
+
+# Definitions of the length d in the inertial number I = d gamma_dot sqrt(rho / p)
+# (config ``reduce.inertial_length``), each a column of fsd.json.
+INERTIAL_LENGTHS = {"truncated": "d_a_truncated_m", "sample": "d_a_sample_m", "closed_form": "d_a_closed_form_m"}
 
 
 def area_weighted_mean_diameter_closed_form(alpha: float, beta_m: float) -> float:
     """d_a = 2 int r^3 p dr / int r^2 p dr = 2 beta (3 - alpha) for r in [0, inf) [m]."""
     return 2.0 * beta_m * (3.0 - alpha)
+
+
+def area_weighted_mean_diameter_truncated(alpha: float, beta_m: float, r_min_m: float, r_max_m: float) -> float:
+    """d_a = 2 int r^3 p dr / int r^2 p dr over [r_min, r_max], p ~ r^-alpha exp(-r/beta) [m].
+
+    With x = r/beta, int_a^b x^(k-alpha) e^-x dx = Gamma(k+1-alpha) [Q(k+1-alpha, a) - Q(k+1-alpha, b)]
+    (Q the regularised upper incomplete gamma function; k + 1 - alpha > 0 for alpha < 3)."""
+    a, b = r_min_m / beta_m, r_max_m / beta_m
+    def moment(k):  # int_a^b x^(k - alpha) e^-x dx, up to beta powers that cancel in the ratio
+        s = k + 1.0 - alpha
+        return special.gamma(s) * (special.gammaincc(s, a) - special.gammaincc(s, b))
+    return float(2.0 * beta_m * moment(3) / moment(2))
+
+
+def area_weighted_mean_diameter_uniform(r_min_m: float, r_max_m: float) -> float:
+    """d_a of radii uniform on [r_min, r_max]: 2 (3/4) (b^4 - a^4) / (b^3 - a^3) [m]."""
+    a, b = r_min_m, r_max_m
+    return 1.5 * (b**4 - a**4) / (b**3 - a**3)
+
+
+def inertial_length_m(info: dict, definition: str) -> tuple[float, str]:
+    """The length d of the inertial number and the definition it is (one of INERTIAL_LENGTHS).
+
+    ``info`` is a floe set's fsd.json. A set without the asked-for value (no closed form for
+    uniform sets, no truncated value in a set written before it existed) falls back on the
+    truncated exact value, then on the sample's, and the returned definition says so."""
+    if definition not in INERTIAL_LENGTHS:
+        raise ValueError(f"reduce.inertial_length = {definition!r}: one of {', '.join(INERTIAL_LENGTHS)}")
+    for name in (definition, "truncated", "sample"):
+        value = info.get(INERTIAL_LENGTHS[name])
+        if value is not None and np.isfinite(value):
+            return float(value), name
+    raise ValueError("the floe set's fsd.json has no area-weighted mean diameter")
 
 
 def area_weighted_mean_diameter(radii_m: np.ndarray) -> float:
@@ -122,14 +159,20 @@ class FSDSummary:
     size_span: float
     d_a_sample_m: float
     d_a_closed_form_m: float | None
+    d_a_truncated_m: float      # exact, over the [r_min, r_max] the sample was drawn from
     largest_floe_area_fraction: float
 
     def as_dict(self) -> dict:
         return asdict(self)
 
 
-def summarise(radii_m, kind, alpha, beta_m, total_area_target_m2) -> FSDSummary:
+def summarise(radii_m, kind, alpha, beta_m, total_area_target_m2, dist) -> FSDSummary:
+    """Summary of a sample ``radii_m`` drawn from ``dist`` (TaperedPowerLaw or UniformDiameter)."""
     r = np.asarray(radii_m)
+    if kind == "tapered_power_law":
+        d_a_truncated = area_weighted_mean_diameter_truncated(alpha, beta_m, dist.r_min_m, dist.r_max_m)
+    else:
+        d_a_truncated = area_weighted_mean_diameter_uniform(dist.r_min_m, dist.r_max_m)
     d_min, d_max = 2 * r.min(), 2 * r.max()
     area = float(np.sum(np.pi * r**2))
     return FSDSummary(
@@ -144,6 +187,7 @@ def summarise(radii_m, kind, alpha, beta_m, total_area_target_m2) -> FSDSummary:
         size_span=float(size_span(d_min, d_max)),
         d_a_sample_m=float(area_weighted_mean_diameter(r)),
         d_a_closed_form_m=(area_weighted_mean_diameter_closed_form(alpha, beta_m) if kind == "tapered_power_law" else None),
+        d_a_truncated_m=d_a_truncated,
         largest_floe_area_fraction=float(np.pi * r.max() ** 2 / area),
     )
 
@@ -161,7 +205,7 @@ def floe_set_radii(cfg: dict, alpha: float, beta_m: float) -> tuple[np.ndarray, 
     if fsd["kind"] == "uniform":
         dist = UniformDiameter(fsd["uniform_d0_m"])
         radii = sample_total_area(dist, s_tot, rng)
-        return radii, summarise(radii, "uniform", None, None, s_tot)
+        return radii, summarise(radii, "uniform", None, None, s_tot, dist)
     dist = TaperedPowerLaw(alpha, beta_m, fsd["d_min_m"] / 2, d_cap / 2)
     radii = sample_total_area(dist, s_tot, rng)
-    return radii, summarise(radii, "tapered_power_law", alpha, beta_m, s_tot)
+    return radii, summarise(radii, "tapered_power_law", alpha, beta_m, s_tot, dist)

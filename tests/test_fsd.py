@@ -70,3 +70,43 @@ def test_uniform_distribution_is_narrow():
 def test_same_seed_same_floe_set():
     cfg = _cfg()
     assert_allclose(fsd.floe_set_radii(cfg, 1.4, 20.0)[0], fsd.floe_set_radii(cfg, 1.4, 20.0)[0], rtol=0)
+
+
+@pytest.mark.parametrize("alpha,beta,r_min,r_max", [(1.2, 20.0, 3.0, 54.0), (1.4, 100.0, 1.0, 252.0),
+                                                    (2.0, 50.0, 1.0, 1e4), (0.5, 300.0, 1.0, 450.0)])
+def test_d_a_truncated_matches_the_integral_over_the_sampled_range(alpha, beta, r_min, r_max):
+    p = lambda r, k: r**k * r**-alpha * np.exp(-r / beta)  # noqa: E731
+    num = integrate.quad(p, r_min, r_max, args=(3,), limit=200)[0]
+    den = integrate.quad(p, r_min, r_max, args=(2,), limit=200)[0]
+    assert_allclose(fsd.area_weighted_mean_diameter_truncated(alpha, beta, r_min, r_max), 2 * num / den, rtol=1e-8)
+
+
+def test_d_a_truncated_is_what_the_sample_converges_to():
+    """The demo's floe set alpha 1.2, beta 20 m: the closed form 2 beta (3 - alpha) = 72 m is
+    40 % above the truncated exact value; the sample (~500 floes) lies within its sampling scatter."""
+    cfg = _cfg(total_area_m2=160000.0, d_min_m=6.0, d_max_box_fraction=0.25)
+    radii, s = fsd.floe_set_radii(cfg, 1.2, 20.0)
+    assert_allclose(s.d_a_closed_form_m, 72.0)
+    assert 1.3 < s.d_a_closed_form_m / s.d_a_truncated_m < 1.5
+    # A large sample of the same distribution converges on the exact value (1 %).
+    dist = fsd.TaperedPowerLaw(1.2, 20.0, 3.0, 0.5 * 0.25 * np.sqrt(160000.0 / 0.9))
+    big = dist.sample(np.random.default_rng(1), 400_000)
+    assert_allclose(fsd.area_weighted_mean_diameter(big),
+                    fsd.area_weighted_mean_diameter_truncated(1.2, 20.0, dist.r_min_m, dist.r_max_m), rtol=0.01)
+
+
+def test_d_a_of_a_uniform_set():
+    r = np.random.default_rng(2).uniform(4.0, 6.0, 400_000)
+    assert_allclose(fsd.area_weighted_mean_diameter_uniform(4.0, 6.0), fsd.area_weighted_mean_diameter(r), rtol=2e-3)
+    cfg = _cfg(kind="uniform", uniform_d0_m=10.0, total_area_m2=1.0e5)
+    assert_allclose(fsd.floe_set_radii(cfg, 1.4, 20.0)[1].d_a_truncated_m, 1.5 * (6**4 - 4**4) / (6**3 - 4**3))
+
+
+def test_inertial_length_is_chosen_in_one_place():
+    info = {"d_a_truncated_m": 40.0, "d_a_sample_m": 38.0, "d_a_closed_form_m": 72.0}
+    assert fsd.inertial_length_m(info, "truncated") == (40.0, "truncated")
+    assert fsd.inertial_length_m(info, "sample") == (38.0, "sample")
+    assert fsd.inertial_length_m(info, "closed_form") == (72.0, "closed_form")
+    assert fsd.inertial_length_m({**info, "d_a_closed_form_m": None}, "closed_form") == (40.0, "truncated")
+    with pytest.raises(ValueError, match="reduce.inertial_length = 'mean'"):
+        fsd.inertial_length_m(info, "mean")
