@@ -65,7 +65,7 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
         ax.axhline(rheologies.hibler_vp_mu(2.0), color="tab:red", ls="--", label="Hibler VP, e = 2")
         ax.axhline(rheologies.COLLISIONAL_MU_VPRIME_EQ_GDOT_D, color="tab:blue", ls=":",
                    label=r"collisional (SHL87), $v'/d=\dot\gamma$")
-        coll = rheologies.collisional_mu(d.gamma_dot_per_s, d.d_a_m, d.v_fluct_rms_m_s)
+        coll = rheologies.collisional_mu(d.gamma_dot_per_s, d.inertial_length_m, d.v_fluct_rms_m_s)
         ax.plot(d.inertial_number, coll, "x", color="tab:blue", ms=4, label="collisional (SHL87), measured $v'$")
     ax.set_ylabel(r"$\mu = \tau^c / p^c$")
     ax.set_title(f"version {version}")
@@ -109,7 +109,7 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str) -> None:
     # Colour by the forcing step: theta (wall mode) or the target I (lees_edwards).
     by_theta = df.theta_deg.notna().any()
     colour = df.theta_deg if by_theta else np.log10(df.inertial_number_target)
-    for ax, x, label in ((axes[0], "d_a_m", "$d_a$ [m]"), (axes[1], "alpha", r"$\alpha$")):
+    for ax, x, label in ((axes[0], "inertial_length_m", "$d_a$ [m]"), (axes[1], "alpha", r"$\alpha$")):
         sc = ax.scatter(df[x], df.gamma_dot_per_s, c=colour, cmap="plasma", s=18)
         ax.set_xlabel(label)
         ax.set_ylabel(r"$\dot\gamma$ [s$^{-1}$]")

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import blocking, config, contact, dumps
+from . import blocking, config, contact, dumps, fsd, reduce
 from .lammps_run import INPUTS_DIR, run_deck
 
 
@@ -54,15 +54,16 @@ def run_shear(cfg: dict, group: config.RunGroup, floes_csv, fsd_json, prepared_d
               mpi_tasks: int = 1, mpi: str = "mpiexec") -> None:
     radii = pd.read_csv(floes_csv).r_m.to_numpy()
     info = json.loads(Path(fsd_json).read_text())
-    d_a = info["d_a_closed_form_m"] or info["d_a_sample_m"]
+    d_a, _ = fsd.inertial_length_m(info, cfg["reduce"]["inertial_length"])
     out_dir = Path(out_dir)
     run_deck(INPUTS_DIR / "shear_lees_edwards.lmp", {**variables(cfg, group, radii, d_a), "data_in": "prepared.data"},
              outputs={name: out_dir / name for name in output_names(cfg)}, log_path=log_path,
              inputs={"prepared.data": prepared_data}, mpi_tasks=mpi_tasks, mpi=mpi)
 
 
-def read_profile(path) -> pd.DataFrame:
-    """Window-mean u1 per x2 bin from the deck's fix ave/chunk file (instantaneous profiles)."""
+def read_profile_blocks(path) -> np.ndarray:
+    """The deck's fix ave/chunk file (instantaneous profiles): array (frames, chunks, 4) of
+    chunk, x2/H (reduced coordinate), count, u1 [m/s]."""
     rows, block = [], []
     for line in Path(path).read_text().splitlines():
         if line.startswith("#"):
@@ -76,17 +77,22 @@ def read_profile(path) -> pd.DataFrame:
             block.append([float(p) for p in parts])
     if block:
         rows.append(block)
-    arr = np.array(rows)  # (frames, chunks, 4)
+    return np.array(rows)
+
+
+def read_profile(path) -> pd.DataFrame:
+    """Window-mean u1 per x2 bin (and its standard error) from the deck's profile file."""
+    arr = read_profile_blocks(path)
     return pd.DataFrame({"x2_over_H": arr[0, :, 1], "u1_m_s": arr[:, :, 3].mean(axis=0),
                          "u1_se": arr[:, :, 3].std(axis=0, ddof=1) / np.sqrt(arr.shape[0]),
                          "n_samples": arr[:, :, 2].sum(axis=0)})
 
 
-def _drift_free(series: np.ndarray) -> bool:
-    """Steady state: the window's two halves agree within twice their combined error."""
-    a, b = np.array_split(series, 2)
-    err = np.hypot(blocking.block_standard_error(a, 4), blocking.block_standard_error(b, 4))
-    return bool(abs(a.mean() - b.mean()) <= 2 * err)
+def profile_rates_per_s(blocks: np.ndarray, height_m: float) -> np.ndarray:
+    """Slope du1/dx2 [1/s] of each instantaneous profile (read_profile_blocks), fitted
+    over the cell's height ``height_m`` with each chunk weighted by its floe count."""
+    x = blocks[0, :, 1] * height_m
+    return np.array([np.polyfit(x, b[:, 3], 1, w=np.sqrt(np.maximum(b[:, 2], 0)))[0] for b in blocks])
 
 
 def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
@@ -95,7 +101,6 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
     cell = json.loads((shear_dir / "cell.json").read_text())
     ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
     h, rho = cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"]
-    d_a = fsd_info["d_a_closed_form_m"] or fsd_info["d_a_sample_m"]
     targets = sorted(cfg["lees_edwards"]["inertial_numbers"])
     out, profiles = [], []
     for k, I_target in enumerate(targets):
@@ -110,34 +115,38 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
         p_rot = -(w.erot_J.to_numpy() / area) / h  # rotational part: tensile
         gdot = float(w.gamma_dot_per_s.iloc[0])
         p_mean = p.mean()
-        inertial = d_a * gdot * np.sqrt(rho / p_mean)
         se_p = blocking.block_standard_error(p)
         mu_series = tau / p
-        out.append({
+        layer_rates = profile_rates_per_s(read_profile_blocks(shear_dir / f"profile_{k}.txt"), w.L_x2_m.mean())
+        row = {
             "theta_index": k, "theta_deg": np.nan, "inertial_number_target": I_target,
             "n_frames": len(w), "window_s": float(w.time_s.iloc[-1] - w.time_s.iloc[0]),
             "strain_window": float(w.strain.iloc[-1] - w.strain.iloc[0]),
             "v_top_mean": np.nan, "v_top_var": np.nan, "v_top_se": np.nan,
             "L_x2_m": float(w.L_x2_m.mean()),
             "gamma_dot_per_s": gdot, "gamma_dot_se": 0.0,
+            "gamma_dot_layer_per_s": float(layer_rates.mean()),
+            "gamma_dot_layer_se": blocking.block_standard_error(layer_rates),
             "p_c_Pa": float(p_mean), "p_c_se": se_p,
             "tau_c_Pa": float(tau.mean()), "tau_c_se": blocking.block_standard_error(tau),
             "tau_c_antisym_Pa": np.nan,
             "sigma_c_11_Pa": float(s11.mean()), "sigma_c_22_Pa": float(s22.mean()),
-            "sigma_22_held": bool(abs(-s22.mean() / cell["pressure_target_Pa"] - 1) < 0.05),
             "p_k_Pa": float(p_k.mean()), "tau_k_Pa": float(tau_k.mean()), "p_rot_Pa": float(p_rot.mean()),
             "p_t_Pa": float(p_mean + p_k.mean() + p_rot.mean()), "tau_t_Pa": float(tau.mean() + tau_k.mean()),
             "mu": float(tau.mean() / p_mean), "mu_se": blocking.ratio_standard_error(tau, p),
             "mu_t": float((tau.mean() + tau_k.mean()) / (p_mean + p_k.mean() + p_rot.mean())),
             "contact_stress_source": "pressure tensor (pair) of the whole cell",
-            "inertial_number": float(inertial),
-            "inertial_number_se": float(inertial * 0.5 * se_p / p_mean),
             "phi": float(w.phi.mean()), "phi_se": blocking.block_standard_error(w.phi.to_numpy()),
             "v_fluct_rms_m_s": np.nan,
             "quasi_static": False,
-            "steady": _drift_free(mu_series) and _drift_free(p),
+            "steady": reduce.drift_free(mu_series) and reduce.drift_free(p),
             "kinetic_stress_reference": "imposed linear profile (compute temp/deform)",
-        })
+            "control_volume": "the whole periodic cell",
+        }
+        rates = {"layer": (row["gamma_dot_layer_per_s"], row["gamma_dot_layer_se"]), "boundary": (gdot, 0.0)}
+        row.update(reduce.inertial_columns(reduce.lengths_of(fsd_info), rates, rho, p_mean, se_p, cfg))
+        row.update(reduce.usability(row, -row["sigma_c_22_Pa"] / cell["pressure_target_Pa"], row["L_x2_m"], cfg))
+        out.append(row)
         prof = read_profile(shear_dir / f"profile_{k}.txt")
         prof.insert(0, "gamma_dot_per_s", gdot)
         prof.insert(0, "theta_deg", np.nan)

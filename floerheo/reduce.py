@@ -1,17 +1,27 @@
 """Reduce one shear run to stresses, mu, I and phi per theta step (spec sections 4, 6, 7).
 
-Per averaging window (theta step):
-  - contact stress sigma^c over the sheared middle layer, from the per-contact frames;
-  - kinetic stress with fluctuations about the window's binned mean velocity
-    profile u(x2) (mass-weighted, ``reduce.profile_bins`` bins), plus the
-    rotational part (1/2V) sum M Omega^2;
-  - p^c, tau^c, mu = tau^c/p^c, mu^t from the total stress, phi = floe area / V;
-  - V_top mean and variance from the top-body time series, gamma_dot = V_top/L_x2,
-    I = d_a gamma_dot sqrt(rho/p^c);
-  - standard errors by block averaging over frames (blocking.py).
-Stresses are in Pa (2d stress divided by h). The control volume V is the middle
-layer: L_x1 times the height between the frozen line and the top body's lower
-line (which moves with the top body).
+Reading (dumps.py) is kept apart from the maths: ``frame_series`` turns a window's floe and
+contact frames into per-frame series, ``window_row`` turns those series and the top-body
+time series into one row of steps.csv, and ``inertial_columns`` and ``usability`` (shared
+with the Lees-Edwards mode) give the inertial numbers and the flags. Per averaging window:
+
+  - control volume V = L_x1 H, H the distance between the force-weighted contact lines of
+    the layer with the frozen bottom and with the rigid top (stress.contact_line_heights);
+    without contact frames, H is the height from the frozen line to the top body's lower line;
+  - contact stress sigma^c over V from the per-contact frames (or the summed stress/atom);
+  - kinetic stress with fluctuations about the window's binned mean velocity profile u(x2)
+    (mass-weighted, ``reduce.profile_bins`` bins), plus the rotational part (1/2V) sum M Omega^2;
+  - p^c, tau^c, mu = tau^c/p^c, mu^t from the total stress, phi = floe area inside the layer
+    (disc-strip intersections of every floe) / V;
+  - gamma_dot two ways: the boundary rate V_top / L_x2 and the layer rate, the mass-weighted
+    slope du1/dx2 of the sheared floes' velocities (per frame; mean and block error);
+  - I = d gamma_dot sqrt(rho / p^c) for each d_a definition and each rate;
+  - standard errors by block averaging over frames (blocking.py);
+  - flags: quasi_static, steady, pressure_held, phi_valid, enough_floes, usable.
+Body force (version B): tau^c stays the layer average, the stress at the layer's mid-height
+under a drag spread through the layer; the steady state's momentum balance that it is held
+against includes the drag integrated over the layer (``expected_shear_stress``).
+Stresses are in Pa (2d stress divided by h).
 """
 
 from __future__ import annotations
@@ -22,15 +32,20 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import blocking, dumps, stress
+from . import blocking, dumps, fsd, stress
 
 KINETIC_REFERENCE = "binned mean velocity profile u(x2) of the averaging window"
+CONTROL_VOLUME = {True: "force-weighted contact lines with the frozen bottom and the rigid top",
+                  False: "frozen line to the top body's lower line"}
+SHEAR_RATES = {"layer": "gamma_dot_layer_per_s", "boundary": "gamma_dot_per_s"}
 
 
-def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
-    """Per-frame stress series and the window's velocity profile."""
+def frame_series(frames, contacts, cell: dict, cfg: dict, n_bins: int, drag: bool = False):
+    """Per-frame series of a window (stresses [Pa], layer height [m], layer rate [1/s], phi,
+    drag term [Pa]) and the window's velocity profile. ``contacts``: {step: array} or None."""
     h = cfg["floe"]["thickness_m"]
     areal = cfg["floe"]["density_kg_m3"] * h
+    L_x1 = cell["L_x1_m"]
     first = frames[0]
     mass = areal * np.pi * first.radius_m**2
     inertia = 0.5 * mass * first.radius_m**2
@@ -60,17 +75,18 @@ def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
     with np.errstate(invalid="ignore", divide="ignore"):
         var_u1 = np.bincount(idx_all, weights=dvx**2, minlength=nb) / count
         var_u2 = np.bincount(idx_all, weights=dvy**2, minlength=nb) / count
-    profile = pd.DataFrame({"x2_m": 0.5 * (edges[1:] + edges[:-1]), "x2_over_H": 0.5 * (edges[1:] + edges[:-1]) / edges[-1],
-                            "u1_m_s": ux, "u2_m_s": uy, "var_u1_m2_s2": var_u1, "var_u2_m2_s2": var_u2, "n_samples": count})
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    profile = pd.DataFrame({"x2_m": centres, "x2_over_H": centres / edges[-1], "u1_m_s": ux, "u2_m_s": uy,
+                            "var_u1_m2_s2": var_u1, "var_u2_m2_s2": var_u2, "n_samples": count})
 
+    z_lo, z_hi = window_layer_lines(frames, contacts, heights, thick)
+    area = L_x1 * (z_hi - z_lo)
     rows = []
     n_mid = int(mid.sum())
     for k, fr in enumerate(frames):
-        area = cell["L_x1_m"] * thick[k]
+        z = heights[k]
         if contacts is not None:
-            c = contacts.get(fr.step)
-            if c is None:
-                raise ValueError(f"no contact frame at step {fr.step}")
+            c = contacts[fr.step]
             sig_c = stress.contact_stress(c, area, stress.contact_weights(c)) / h
         else:
             sig_c = np.full((2, 2), np.nan)  # from the time series instead (reduce_run)
@@ -78,16 +94,174 @@ def reduce_window(frames, contacts, cell: dict, cfg: dict, n_bins: int):
         sig_k = stress.kinetic_stress(mass[mid], dvx[sl], dvy[sl], area) / h
         sig_r = stress.rotational_stress(inertia[mid], fr.omega_rad_s[mid], area) / h
         rows.append({
-            "step": fr.step, "area_m2": area,
+            "step": fr.step, "area_m2": area, "layer_height_m": z_hi - z_lo,
             "p_c_Pa": stress.pressure(sig_c), "tau_c_Pa": stress.shear_stress(sig_c),
             "sigma_c_11_Pa": sig_c[0, 0], "sigma_c_22_Pa": sig_c[1, 1],
             "tau_c_antisym_Pa": 0.5 * (sig_c[0, 1] - sig_c[1, 0]),
             "p_k_Pa": stress.pressure(sig_k), "tau_k_Pa": stress.shear_stress(sig_k),
             "p_rot_Pa": stress.pressure(sig_r),
-            "phi": np.sum(np.pi * fr.radius_m[mid] ** 2) / area,
+            "phi": float(np.sum(stress.disc_strip_area(z, fr.radius_m, z_lo, z_hi)) / area),
+            "gamma_dot_layer_per_s": stress.velocity_gradient(z[mid], fr.vx_m_s[mid], mass[mid]),
+            "drag_shear_Pa": drag_shear_stress(fr, z - z_lo, z_hi - z_lo, L_x1, cfg) if drag else 0.0,
             "v_fluct_rms_m_s": float(np.sqrt(np.mean(dvx[sl] ** 2 + dvy[sl] ** 2))),
         })
     return pd.DataFrame(rows), profile
+
+
+def window_layer_lines(frames, contacts, heights, top_line_m) -> tuple[float, float]:
+    """Heights [m] of the layer's bottom and top lines over a window: the contact lines
+    weighted by force over all frames together (so the window-mean contact stress of a
+    layer in equilibrium has -sigma_22 = F_top / L_x1 exactly, frames with a lost contact
+    included); without contact frames, the frozen line and the top body's lower line."""
+    if contacts is None:
+        return 0.0, float(np.mean(top_line_m))
+    sums = {"bottom": [0.0, 0.0], "top": [0.0, 0.0]}
+    for fr, z in zip(frames, heights):
+        c = contacts.get(fr.step)
+        if c is None:
+            raise ValueError(f"no contact frame at step {fr.step}")
+        lines = stress.contact_line_heights(c, fr.ids, z)
+        for name, acc in sums.items():
+            force = lines[f"force_{name}_N"]
+            if force > 0:
+                acc[0] += force * lines[f"z_{name}_m"]
+                acc[1] += force
+    if sums["bottom"][1] <= 0 or sums["top"][1] <= 0:
+        raise ValueError("no contact between the sheared layer and the frozen bottom or the rigid top "
+                         "in a whole window: the layer has come apart")
+    return sums["bottom"][0] / sums["bottom"][1], sums["top"][0] / sums["top"][1]
+
+
+def drag_shear_stress(frame, z_above_bottom_m, H_m: float, L_x1_m: float, cfg: dict) -> float:
+    """What the drag takes off the layer-averaged shear stress in steady state [Pa] (< 0 for
+    a flow along +x1): (D_top + sum_i D_i z_i / H) / (L_x1 h), D the x1 drag of the top body's
+    floes and of each layer floe i at height z_i above the bottom contact line. It follows from
+    d tau/dx2 = -b_1 integrated down from the top, where tau = (F_ext tan(theta) + D_top) / (L_x1 h)."""
+    oc = cfg["ocean"]
+    dx, _ = stress.drag_force(frame.radius_m, frame.vx_m_s, frame.vy_m_s, oc["density_kg_m3"],
+                              oc["drag_coefficient"], oc["velocity_m_s"])
+    mid, top = frame.types == 2, frame.types == 3
+    z = np.clip(z_above_bottom_m[mid], 0.0, H_m)
+    return float((dx[top].sum() + np.sum(dx[mid] * z) / H_m) / (L_x1_m * cfg["floe"]["thickness_m"]))
+
+
+def expected_shear_stress(pressure_Pa: float, theta_deg: float, drag_shear_Pa: float = 0.0) -> float:
+    """Layer-averaged shear stress of steady simple shear [Pa]: p tan(theta) plus the drag term."""
+    return float(pressure_Pa * np.tan(np.radians(theta_deg)) + drag_shear_Pa)
+
+
+def drift_free(series) -> bool:
+    """No drift: the window's two halves agree within twice their combined block error."""
+    a, b = np.array_split(np.asarray(series, dtype=float), 2)
+    err = np.hypot(blocking.block_standard_error(a, 4), blocking.block_standard_error(b, 4))
+    return bool(abs(a.mean() - b.mean()) <= 2 * err)
+
+
+def momentum_balanced(tau_Pa: float, tau_se: float, tau_expected_Pa: float, tolerance: float) -> bool:
+    """tau within ``tolerance`` of its steady-state value, sampling error (2 se) allowed on top:
+    |tau - tau_expected| <= tolerance |tau_expected| + 2 se."""
+    return bool(abs(tau_Pa - tau_expected_Pa) <= tolerance * abs(tau_expected_Pa) + 2 * tau_se)
+
+
+def inertial_columns(lengths_m: dict, rates: dict, rho: float, p_Pa: float, p_se: float, cfg: dict) -> dict:
+    """The inertial numbers I = d gamma_dot sqrt(rho / p) of a row, and the one the fits use.
+
+    ``lengths_m``: {definition: d [m]} as fsd.INERTIAL_LENGTHS (None where undefined);
+    ``rates``: {"layer": (gamma_dot, se), "boundary": (gamma_dot, se)} [1/s]. The configured
+    length (``reduce.inertial_length``, chosen by fsd.inertial_length_m) and rate
+    (``reduce.shear_rate``) give ``inertial_number``; its standard error combines the rate's
+    and half the pressure's relative errors."""
+    d, d_name = fsd.inertial_length_m({fsd.INERTIAL_LENGTHS[k]: v for k, v in lengths_m.items()},
+                                      cfg["reduce"]["inertial_length"])
+    rate_name = cfg["reduce"]["shear_rate"]
+    gamma, gamma_se = rates[rate_name]
+    scale = np.sqrt(rho / p_Pa) if p_Pa > 0 else np.nan
+
+    def inertial(length, rate):
+        return float(length * rate * scale) if length is not None else np.nan
+
+    I = inertial(d, gamma)
+    rel = np.hypot(gamma_se / gamma if gamma else np.inf, 0.5 * p_se / p_Pa if p_Pa > 0 else np.inf)
+    out = {"inertial_length_m": d, "inertial_length_definition": d_name,
+           "shear_rate_per_s": float(gamma), "shear_rate_definition": rate_name,
+           "inertial_number": I, "inertial_number_se": float(abs(I) * rel)}
+    for name, length in lengths_m.items():
+        out[f"inertial_number_{name}"] = inertial(length, gamma)
+    for name, (rate, _) in rates.items():
+        out[f"inertial_number_{name}_rate"] = inertial(d, rate)
+    return out
+
+
+def usability(row: dict, sigma_22_over_p: float, height_m: float, cfg: dict) -> dict:
+    """Physical-validity flags of a row: pressure held, 0 < phi < 1, enough floes across the
+    layer (height / inertial length >= ``reduce.min_floes_across``), finite mu, mu_se > 0, I;
+    ``usable`` when all hold (steadiness and creep are flagged apart), else the reasons."""
+    red = cfg["reduce"]
+    across = height_m / row["inertial_length_m"]
+    flags = {"sigma_22_over_p": float(sigma_22_over_p),
+             "pressure_held": bool(abs(sigma_22_over_p - 1) <= red["pressure_tolerance"]),
+             "phi_valid": bool(0 < row["phi"] < 1),
+             "floes_across_layer": float(across),
+             "enough_floes": bool(across >= red["min_floes_across"])}
+    reasons = [text for key, text in (("pressure_held", "pressure not held"), ("phi_valid", "phi outside (0, 1)"),
+                                      ("enough_floes", "too few floes across the layer")) if not flags[key]]
+    if not all(np.isfinite(row[k]) for k in ("mu", "mu_se", "inertial_number")):
+        reasons.append("mu or I not finite")
+    elif not row["mu_se"] > 0:
+        reasons.append("mu_se not positive")
+    flags.update(usable=not reasons, unusable_reason="; ".join(reasons))
+    return flags
+
+
+def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, cell: dict, cfg: dict,
+               lengths_m: dict) -> dict:
+    """One steps.csv row from a window's per-frame series (frame_series), its contact stress
+    series [Pa] (the frame series or the summed stress/atom) and its top-body time series."""
+    rho, p_target = cfg["floe"]["density_kg_m3"], cell["pressure_target_Pa"]
+    v_top, L_x2 = win.v_top_m_s.to_numpy(), win.L_x2_m.to_numpy()
+    gamma_dot = v_top.mean() / L_x2.mean()
+    se_gamma = blocking.block_standard_error(v_top) / L_x2.mean()
+    layer_rate = series.gamma_dot_layer_per_s.to_numpy()
+    p_c, tau_c = cstress.p_c_Pa.to_numpy(), cstress.tau_c_Pa.to_numpy()
+    p_mean, se_p = p_c.mean(), blocking.block_standard_error(p_c)
+    tau_k, p_k, p_rot = (series[k].mean() for k in ("tau_k_Pa", "p_k_Pa", "p_rot_Pa"))
+    theta = float(win.theta_deg.iloc[0])
+    tau_se = blocking.block_standard_error(tau_c)
+    tau_expected = expected_shear_stress(p_target, theta, series.drag_shear_Pa.mean())
+    row = {
+        "theta_deg": theta,
+        "n_frames": len(series), "window_s": float(win.time_s.iloc[-1] - win.time_s.iloc[0]),
+        "v_top_mean": float(v_top.mean()), "v_top_var": float(v_top.var(ddof=1)),
+        "v_top_se": blocking.block_standard_error(v_top),
+        "L_x2_m": float(L_x2.mean()), "layer_height_m": float(series.layer_height_m.mean()),
+        "gamma_dot_per_s": float(gamma_dot), "gamma_dot_se": float(se_gamma),
+        "gamma_dot_layer_per_s": float(layer_rate.mean()),
+        "gamma_dot_layer_se": blocking.block_standard_error(layer_rate),
+        "p_c_Pa": float(p_mean), "p_c_se": se_p,
+        "tau_c_Pa": float(tau_c.mean()), "tau_c_se": tau_se,
+        "tau_c_antisym_Pa": float(series.tau_c_antisym_Pa.mean()),
+        "sigma_c_11_Pa": float(cstress.sigma_c_11_Pa.mean()), "sigma_c_22_Pa": float(cstress.sigma_c_22_Pa.mean()),
+        "p_k_Pa": float(p_k), "tau_k_Pa": float(tau_k), "p_rot_Pa": float(p_rot),
+        "p_t_Pa": float(p_mean + p_k + p_rot), "tau_t_Pa": float(tau_c.mean() + tau_k),
+        "mu": float(tau_c.mean() / p_mean), "mu_se": blocking.ratio_standard_error(tau_c, p_c),
+        "mu_t": float((tau_c.mean() + tau_k) / (p_mean + p_k + p_rot)),
+        "phi": float(series.phi.mean()), "phi_se": blocking.block_standard_error(series.phi.to_numpy()),
+        "v_fluct_rms_m_s": float(series.v_fluct_rms_m_s.mean()),
+        "drag_shear_Pa": float(series.drag_shear_Pa.mean()), "tau_expected_Pa": tau_expected,
+        "momentum_balance": float((tau_c.mean() + tau_k) / tau_expected) if theta else np.nan,
+        # Spec section 4: quasi-static where the variance of V_top exceeds its mean.
+        # Read dimensionally (a variance against a squared mean), i.e. the top body's
+        # velocity fluctuations exceed its mean velocity: creep, not steady flow.
+        "quasi_static": bool(v_top.var(ddof=1) > v_top.mean() ** 2),
+        # Without forcing (theta = 0) there is no flow to balance: the drift test alone.
+        "steady": drift_free(v_top) and (theta == 0 or momentum_balanced(
+            tau_c.mean() + tau_k, tau_se, tau_expected, cfg["reduce"]["momentum_balance_tolerance"])),
+        "kinetic_stress_reference": KINETIC_REFERENCE,
+    }
+    rates = {"layer": (row["gamma_dot_layer_per_s"], row["gamma_dot_layer_se"]), "boundary": (gamma_dot, se_gamma)}
+    row.update(inertial_columns(lengths_m, rates, rho, p_mean, se_p, cfg))
+    row.update(usability(row, -row["sigma_c_22_Pa"] / p_target, row["layer_height_m"], cfg))
+    return row
 
 
 def layer_thickness_m(L_x2_m, cell: dict):
@@ -113,61 +287,31 @@ def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
     return stress_from_layer_sums(win.S_xx_Nm, win.S_yy_Nm, win.S_xy_Nm, area, h)
 
 
-def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):
-    """Rows of steps.csv (one per theta step) and the velocity profiles of a run."""
+def lengths_of(fsd_info: dict) -> dict:
+    """{definition: d_a [m]} of a floe set's fsd.json (None where it has none)."""
+    return {name: fsd_info.get(key) for name, key in fsd.INERTIAL_LENGTHS.items()}
+
+
+def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = "A"):
+    """Rows of steps.csv (one per theta step) and the velocity profiles of a run; ``version``
+    "B" takes the drag into the momentum balance of the steady-state test."""
     shear_dir = Path(shear_dir)
     cell = json.loads((shear_dir / "cell.json").read_text())
     ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
-    rho = cfg["floe"]["density_kg_m3"]
-    d_a = fsd_info["d_a_closed_form_m"] or fsd_info["d_a_sample_m"]
     out, profiles = [], []
     for k in range(int(cell["n_theta"])):
         frames = dumps.read_frames(shear_dir / f"frames_{k}.dump")
         contact_file = shear_dir / f"contacts_{k}.dump"
         contacts = dumps.read_contacts(contact_file) if contact_file.exists() else None
-        series, profile = reduce_window(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"])
+        series, profile = frame_series(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"], version == "B")
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
         # Contact stress: from the contact frames when written, else the layer's summed stress/atom.
         cstress = series if contacts is not None else layer_stress_series(win, cell, cfg["floe"]["thickness_m"])
-        v_top, L_x2 = win.v_top_m_s.to_numpy(), win.L_x2_m.to_numpy()
-        gamma_dot = v_top.mean() / L_x2.mean()
-        se_gamma = blocking.block_standard_error(v_top) / L_x2.mean()
-        p_c, tau_c = cstress.p_c_Pa.to_numpy(), cstress.tau_c_Pa.to_numpy()
-        p_mean = p_c.mean()
-        mu = tau_c.mean() / p_mean
-        inertial = d_a * gamma_dot * np.sqrt(rho / p_mean) if p_mean > 0 else np.nan
-        se_p = blocking.block_standard_error(p_c)
-        se_inertial = abs(inertial) * np.hypot(se_gamma / gamma_dot if gamma_dot else np.inf, 0.5 * se_p / p_mean)
-        theta = float(win.theta_deg.iloc[0])
-        out.append({
-            "theta_index": k, "theta_deg": theta,
-            "n_frames": len(series), "window_s": float(win.time_s.iloc[-1] - win.time_s.iloc[0]),
-            "v_top_mean": float(v_top.mean()), "v_top_var": float(v_top.var(ddof=1)),
-            "v_top_se": blocking.block_standard_error(v_top),
-            "L_x2_m": float(L_x2.mean()),
-            "gamma_dot_per_s": float(gamma_dot), "gamma_dot_se": float(se_gamma),
-            "p_c_Pa": float(p_mean), "p_c_se": se_p,
-            "tau_c_Pa": float(tau_c.mean()), "tau_c_se": blocking.block_standard_error(tau_c),
-            "tau_c_antisym_Pa": float(series.tau_c_antisym_Pa.mean()),
-            "sigma_c_11_Pa": float(cstress.sigma_c_11_Pa.mean()), "sigma_c_22_Pa": float(cstress.sigma_c_22_Pa.mean()),
-            "p_k_Pa": float(series.p_k_Pa.mean()), "tau_k_Pa": float(series.tau_k_Pa.mean()),
-            "p_rot_Pa": float(series.p_rot_Pa.mean()),
-            "p_t_Pa": float(p_mean + series.p_k_Pa.mean() + series.p_rot_Pa.mean()),
-            "tau_t_Pa": float(tau_c.mean() + series.tau_k_Pa.mean()),
-            "mu": float(mu), "mu_se": blocking.ratio_standard_error(tau_c, p_c),
-            "mu_t": float((tau_c.mean() + series.tau_k_Pa.mean())
-                          / (p_mean + series.p_k_Pa.mean() + series.p_rot_Pa.mean())),
-            "contact_stress_source": "contact frames" if contacts is not None else "summed stress/atom time series",
-            "inertial_number": float(inertial), "inertial_number_se": float(se_inertial),
-            "phi": float(series.phi.mean()), "phi_se": blocking.block_standard_error(series.phi.to_numpy()),
-            "v_fluct_rms_m_s": float(series.v_fluct_rms_m_s.mean()),
-            # Spec section 4: quasi-static where the variance of V_top exceeds its mean.
-            # Read dimensionally (a variance against a squared mean), i.e. the top body's
-            # velocity fluctuations exceed its mean velocity: creep, not steady flow.
-            "quasi_static": bool(v_top.var(ddof=1) > v_top.mean() ** 2),
-            "kinetic_stress_reference": KINETIC_REFERENCE,
-        })
-        profile.insert(0, "theta_deg", theta)
+        row = {"theta_index": k, **window_row(series, cstress, win, cell, cfg, lengths_of(fsd_info)),
+               "contact_stress_source": "contact frames" if contacts is not None else "summed stress/atom time series",
+               "control_volume": CONTROL_VOLUME[contacts is not None]}
+        out.append(row)
+        profile.insert(0, "theta_deg", row["theta_deg"])
         profile.insert(0, "theta_index", k)
         profiles.append(profile)
     return pd.DataFrame(out), pd.concat(profiles, ignore_index=True)

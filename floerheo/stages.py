@@ -40,12 +40,15 @@ def shear_run(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_lo
 
 def reduce_group(cfg, group, shear_dir, fsd_json, steps_csv, profiles_csv):
     info = json.loads(Path(fsd_json).read_text())
-    mode = lees_edwards if cfg["shear_mode"] == "lees_edwards" else reduce
-    steps, profiles = mode.reduce_run(shear_dir, info, cfg)
+    if cfg["shear_mode"] == "lees_edwards":
+        steps, profiles = lees_edwards.reduce_run(shear_dir, info, cfg)
+    else:
+        steps, profiles = reduce.reduce_run(shear_dir, info, cfg, version=group.version)
     meta = {"shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m,
             "pressure_target_Pa": group.pressure_Pa,
             "version": group.version, "n_floes": info["n_floes"],
-            "d_a_m": info["d_a_closed_form_m"] or info["d_a_sample_m"], "d_a_sample_m": info["d_a_sample_m"],
+            "d_a_closed_form_m": info["d_a_closed_form_m"], "d_a_truncated_m": info.get("d_a_truncated_m"),
+            "d_a_sample_m": info["d_a_sample_m"],
             "size_span": info["size_span"], "stiffness_scale": contact.stiffness_scale(cfg, group.pressure_Pa),
             "stiffness_number": contact.stiffness_number(cfg, group.pressure_Pa),
             "dt_safety": cfg["numerics"]["dt_safety"]}

@@ -72,3 +72,56 @@ def binned_mean_velocity(height_m, vx, vy, mass, edges_m):
         ux = np.interp(centres, centres[filled], ux[filled])
         uy = np.interp(centres, centres[filled], uy[filled])
     return ux, uy, idx
+
+
+def contact_line_heights(contacts: np.ndarray, ids: np.ndarray, height_m: np.ndarray, layer_type: int = 2,
+                         below_type: int = 1, above_type: int = 3) -> dict:
+    """Force-weighted heights [m] of the layer's two contact lines and the forces through them [N].
+
+    A contact through the layer's boundary (a layer floe against a floe of ``below_type`` or
+    ``above_type``) sits at the midpoint of its branch vector, weighted by the x2 force it puts
+    on the layer floe. With these lines, V = L_x1 (z_top - z_bottom) is the control volume for
+    which the half-weighted contact stress of a layer in equilibrium is exactly sigma_22 =
+    -F_top / L_x1 (virial theorem: sum over layer floes of x (x) F = 0), so -sigma^c_22 / p
+    tests the balance of forces, not a guessed height. ``ids`` sorted, ``height_m`` per id.
+    """
+    ti, tj = contacts[:, _C["type_i"]].astype(int), contacts[:, _C["type_j"]].astype(int)
+    z_i = height_m[np.searchsorted(ids, contacts[:, _C["i"]].astype(int))]
+    mid = z_i - 0.5 * contacts[:, _C["dy"]]  # dy = y_i - y_j
+    f2 = contacts[:, _C["fn_y"]] + contacts[:, _C["ft_y"]]  # on floe i
+    out = {}
+    for name, other in (("bottom", below_type), ("top", above_type)):
+        on_layer = np.where(ti == layer_type, f2, -f2)  # x2 force on the layer floe
+        sel = ((ti == layer_type) & (tj == other)) | ((tj == layer_type) & (ti == other))
+        total = on_layer[sel].sum()
+        out[f"z_{name}_m"] = float(np.sum(on_layer[sel] * mid[sel]) / total) if sel.any() and total != 0 else np.nan
+        out[f"force_{name}_N"] = float(abs(total))
+    return out
+
+
+def disc_area_below(radius_m, t_m):
+    """Area of a disc below a line at signed distance t above its centre [m^2]:
+    r^2 (pi/2 + asin(t/r)) + t sqrt(r^2 - t^2), t clipped to [-r, r]."""
+    r = np.asarray(radius_m, dtype=float)
+    t = np.clip(t_m, -r, r)
+    return r**2 * (0.5 * np.pi + np.arcsin(t / r)) + t * np.sqrt(r**2 - t**2)
+
+
+def disc_strip_area(y_centre_m, radius_m, y_low_m: float, y_high_m: float):
+    """Area of each disc inside the strip y_low <= y <= y_high [m^2] (closed form)."""
+    y = np.asarray(y_centre_m, dtype=float)
+    return disc_area_below(radius_m, y_high_m - y) - disc_area_below(radius_m, y_low_m - y)
+
+
+def velocity_gradient(height_m, vx, mass) -> float:
+    """Mass-weighted least-squares slope du1/dx2 of the floes' u1 against height [1/s]."""
+    z, u, m = (np.asarray(a, dtype=float) for a in (height_m, vx, mass))
+    dz = z - np.average(z, weights=m)
+    return float(np.sum(m * dz * (u - np.average(u, weights=m))) / np.sum(m * dz**2))
+
+
+def drag_force(radius_m, vx, vy, rho_w: float, cdw: float, ocean_m_s=(0.0, 0.0)):
+    """Ice-ocean drag on each floe, F = -pi r^2 rho_w C_dw |u - u_w| (u - u_w) [N] (fix floe/drag)."""
+    ux, uy = np.asarray(vx) - ocean_m_s[0], np.asarray(vy) - ocean_m_s[1]
+    k = -np.pi * np.asarray(radius_m) ** 2 * rho_w * cdw * np.hypot(ux, uy)
+    return k * ux, k * uy

@@ -10,7 +10,7 @@ def _table(mode, n=6, seed=0):
     rng = np.random.default_rng(seed)
     I = np.logspace(-2, -0.5, n)
     return pd.DataFrame({"shear_mode": mode, "beta": 20.0, "inertial_number": I, "mu": 0.3 + 0.2 * I,
-                         "mu_se": 0.01, "quasi_static": False, "gamma_dot_per_s": I * 0.05, "d_a_m": 48.0,
+                         "mu_se": 0.01, "quasi_static": False, "gamma_dot_per_s": I * 0.05, "inertial_length_m": 48.0,
                          "v_fluct_rms_m_s": 0.1 + rng.random(n) * 0.01, "phi": 0.84 - 0.1 * I, "phi_se": 0.002})
 
 

@@ -37,7 +37,7 @@ def test_sigma22_holds_the_target_pressure(le_run):
     _, _, steps, _ = le_run
     # Tolerance 5 %: the height feedback's steady error plus window noise.
     assert_allclose(-steps.sigma_c_22_Pa, 6000.0, rtol=0.05)
-    assert steps.sigma_22_held.all()
+    assert steps.pressure_held.all()
 
 
 def test_time_averaged_velocity_profile_is_linear(le_run):

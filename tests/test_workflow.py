@@ -12,9 +12,15 @@ import pytest
 from .conftest import REPO
 
 SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
-RHEOLOGY_COLUMNS = ["alpha", "beta", "pressure_target_Pa", "version", "theta_deg", "n_floes", "d_a_m", "d_a_sample_m",
-                    "gamma_dot_per_s", "v_top_mean", "v_top_var", "p_c_Pa", "tau_c_Pa", "mu", "mu_t",
-                    "inertial_number", "phi", "quasi_static", "mu_se", "inertial_number_se"]
+RHEOLOGY_COLUMNS = ["alpha", "beta", "pressure_target_Pa", "version", "theta_deg", "n_floes",
+                    "d_a_closed_form_m", "d_a_truncated_m", "d_a_sample_m", "inertial_length_m",
+                    "inertial_length_definition", "gamma_dot_per_s", "gamma_dot_se", "gamma_dot_layer_per_s",
+                    "gamma_dot_layer_se", "shear_rate_per_s", "shear_rate_definition", "v_top_mean", "v_top_var",
+                    "p_c_Pa", "tau_c_Pa", "mu", "mu_t", "inertial_number", "inertial_number_se",
+                    "inertial_number_closed_form", "inertial_number_truncated", "inertial_number_sample",
+                    "inertial_number_boundary_rate", "inertial_number_layer_rate", "phi", "sigma_22_over_p",
+                    "quasi_static", "steady", "pressure_held", "phi_valid", "enough_floes", "usable",
+                    "unusable_reason", "mu_se"]
 FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png"]
 
 
