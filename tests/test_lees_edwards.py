@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from floerheo import config, lees_edwards, prepare
+from floerheo import config, fsd, lees_edwards, prepare
 
 from .conftest import REPO
 
@@ -27,7 +27,7 @@ def le_run(tmp_path_factory):
 def test_target_inertial_numbers_become_shear_rates(le_run):
     cfg, d, steps, _ = le_run
     info = json.loads((d / "fsd.json").read_text())
-    rates = lees_edwards.shear_rates_per_s(cfg, 6000.0, info["d_a_closed_form_m"])
+    rates = lees_edwards.shear_rates_per_s(cfg, 6000.0, fsd.inertial_length_m(info, cfg["reduce"]["inertial_length"])[0])
     assert_allclose(steps.gamma_dot_per_s, rates, rtol=1e-9)
     # Measured I uses the measured p^c: within the pressure tolerance of the target.
     assert_allclose(steps.inertial_number, steps.inertial_number_target, rtol=0.1)

@@ -121,7 +121,7 @@ def window(theta=np.degrees(np.arctan(0.5)), v_top=2.0 + 0.1 * ALT, p=6000 + 100
     """Series for window_row: 8 frames, 8 top-body samples, L_x2 = 100 m, layer height 50 m."""
     n = 8
     series = pd.DataFrame({"p_c_Pa": p, "tau_c_Pa": tau, "sigma_c_11_Pa": -2 * p - s22, "sigma_c_22_Pa": s22,
-                           "tau_c_antisym_Pa": 0.0, "p_k_Pa": 0.0, "tau_k_Pa": 0.0, "p_rot_Pa": 0.0, "phi": phi,
+                           "tau_c_antisym_Pa": 0.0, "p_k_Pa": 0.0, "tau_k_Pa": 0.0, "p_rot_Pa": 0.0, "sigma_k_22_Pa": -30.0, "phi": phi,
                            "v_fluct_rms_m_s": 0.0, "layer_height_m": 50.0, "gamma_dot_layer_per_s": layer_rate,
                            "drag_shear_Pa": drag}, index=range(n))
     win = pd.DataFrame({"time_s": np.arange(n) * 10.0, "theta_deg": theta, "v_top_m_s": v_top, "L_x2_m": 100.0})
@@ -154,7 +154,8 @@ def test_window_row_closed_forms(cfg):
                     [10.0 * 0.03 * scale, 9.0 * 0.03 * scale, 15.0 * 0.03 * scale])
     assert_allclose([r["inertial_number_layer_rate"], r["inertial_number_boundary_rate"]],
                     [10.0 * 0.03 * scale, 10.0 * 0.02 * scale])
-    assert_allclose([r["phi"], r["sigma_22_over_p"], r["floes_across_layer"]], [0.8, 0.99, 5.0])
+    assert_allclose([r["phi"], r["sigma_22_over_p"], r["sigma_t_22_over_p"], r["floes_across_layer"]],
+                    [0.8, 0.99, 0.995, 5.0])
     assert_allclose([r["tau_expected_Pa"], r["momentum_balance"]], [3000.0, 1.0])
     assert not r["quasi_static"] and r["steady"]
     assert r["pressure_held"] and r["phi_valid"] and r["enough_floes"] and r["usable"] and r["unusable_reason"] == ""
@@ -191,7 +192,7 @@ def test_momentum_balance_out_of_tolerance_is_not_steady(cfg):
     assert row(cfg, theta=0.0, tau=50 + 0 * PAIRS)["steady"]          # no forcing: the drift test alone
 
 
-@pytest.mark.parametrize("kw,reason", [({"s22": -5400.0}, "pressure not held"),
+@pytest.mark.parametrize("kw,reason", [({"s22": -5000.0}, "pressure not held"),
                                        ({"phi": 1.2}, "phi outside (0, 1)"),
                                        ({"p": np.full(8, -1e-3)}, "mu or I not finite"),
                                        ({"tau": 3000.0 + 0 * PAIRS, "p": np.full(8, 6000.0)}, "mu_se not positive")])

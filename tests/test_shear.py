@@ -35,11 +35,15 @@ def test_layers_frozen_rigid_and_sheared(sheared_run):
 
 
 def test_reduced_momentum_balance_sigma22_holds_the_pressure(sheared_run, prepared_pack, test_cfg):
-    """Steady simple shear: sigma_22 of the sheared layer balances the top force, -F_ext/(L_x1 h)."""
+    """sigma_22 of the sheared layer balances the top force, -F_ext/(L_x1 h): with the control
+    volume between the force-weighted contact lines only the layer's inertia (transients,
+    kinetic stress) is left; measured -sigma^c_22/p = 0.990-1.006 on this run."""
     info = json.loads((prepared_pack / "fsd.json").read_text())
     steps, profiles = reduce.reduce_run(sheared_run, info, test_cfg)
     assert len(steps) == 3
-    assert_allclose(steps.sigma_c_22_Pa, -6000.0, rtol=0.06)
+    assert_allclose(steps.sigma_22_over_p, 1.0, atol=0.02)
+    assert steps.pressure_held.all() and steps.phi_valid.all() and steps.enough_floes.all()
+    assert set(steps.control_volume) == {reduce.CONTROL_VOLUME[True]}
     assert np.all(steps.p_c_Pa > 0) and np.all((steps.phi > 0.7) & (steps.phi < 0.95))
     # mu grows with the forcing angle; in creep it sits near tan(theta) p / p_c.
     assert steps.mu.iloc[2] > steps.mu.iloc[1] > steps.mu.iloc[0]
@@ -98,3 +102,37 @@ def test_contact_stress_without_contact_frames_matches(sheared_run, prepared_pac
     tau_scale = np.abs(with_contacts.tau_c_Pa).max()
     assert_allclose(without.tau_c_Pa, with_contacts.tau_c_Pa - 2 * with_contacts.tau_c_antisym_Pa,
                     atol=0.05 * tau_scale)
+
+
+def _one_step(directory, cfg, pack, version, theta_deg, spinup_s, window_s):
+    """One theta step of the shear deck on the session's prepared pack, reduced."""
+    variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version),
+                                      pd.read_csv(pack / "floes.csv").r_m)
+    variables.update(theta_start=theta_deg, n_theta=1, spinup_time=spinup_s, window_time=window_s)
+    names = ["timeseries.txt", "cell.json", "frames_0.dump", "contacts_0.dump"]
+    run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
+             {name: directory / name for name in names}, directory / "log.lammps",
+             inputs={"prepared.data": pack / "prepared.data"})
+    info = json.loads((pack / "fsd.json").read_text())
+    return reduce.reduce_run(directory, info, cfg, version=version)
+
+
+def test_steady_flag_on_an_accelerating_and_a_creeping_cell(tmp_path, test_cfg, prepared_pack):
+    """At 45 deg (far above the pack's friction) the top accelerates through the window and
+    the layer carries only part of p tan(theta) (measured 0.46); at 10 deg after a 100 s
+    spin-up the cell creeps steadily with the balance held (measured 0.96)."""
+    (tmp_path / "fast").mkdir()
+    (tmp_path / "creep").mkdir()
+    fast, profile = _one_step(tmp_path / "fast", test_cfg, prepared_pack, "A", 45.0, 20, 40)
+    creep, _ = _one_step(tmp_path / "creep", test_cfg, prepared_pack, "A", 10.0, 100, 100)
+    assert not fast.steady[0] and not fast.quasi_static[0] and fast.momentum_balance[0] < 0.7
+    assert creep.steady[0] and creep.quasi_static[0]
+    assert abs(creep.momentum_balance[0] - 1) < test_cfg["reduce"]["momentum_balance_tolerance"]
+    # The layer rate is the slope of the window's mean profile (measured within 0.3 se, 3 %).
+    ok = profile.n_samples > 0
+    slope = np.polyfit(profile.x2_m[ok], profile.u1_m_s[ok], 1, w=np.sqrt(profile.n_samples[ok]))[0]
+    assert abs(slope - fast.gamma_dot_layer_per_s[0]) < 2 * fast.gamma_dot_layer_se[0]
+    assert_allclose(slope, fast.gamma_dot_layer_per_s[0], rtol=0.1)
+    assert fast.inertial_number_layer_rate[0] == fast.inertial_number[0]
+    assert_allclose(fast.inertial_number_boundary_rate[0] / fast.inertial_number[0],
+                    fast.gamma_dot_per_s[0] / fast.gamma_dot_layer_per_s[0])
