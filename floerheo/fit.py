@@ -1,7 +1,12 @@
 """Least-squares fits of mu(I) and phi(I) with standard errors, covariance and a 95 % band
-(spec section 7). Points are weighted by their block-averaged standard errors; the
-covariance is scaled by the reduced chi-square, so scatter beyond the error bars
-widens the band instead of being hidden."""
+(spec section 7).
+
+Which rows of ``rheology.csv`` a fit uses is decided in one place, :func:`select_points`.
+Points are weighted by their block-averaged standard errors; the covariance is scaled by
+the reduced chi-square (reported as ``reduced_chi2``), so scatter beyond the error bars
+widens the band instead of being hidden. A fit's ``status`` is ``ok`` only when every
+parameter is constrained (:func:`_problems`); otherwise it says what is wrong and the
+JSON still holds the numbers."""
 
 from __future__ import annotations
 
@@ -11,40 +16,106 @@ from scipy import optimize, stats
 
 from . import rheologies
 
+# A parameter counts as constrained when its standard error is below this fraction of
+# its magnitude (0.5: the estimate is at least two standard errors from zero).
+MAX_RELATIVE_SE = 0.5
 
-def _usable(df: pd.DataFrame, y: str, y_se: str) -> pd.DataFrame:
-    ok = (df.inertial_number > 0) & np.isfinite(df.inertial_number) & np.isfinite(df[y])
-    return df[ok].assign(_sigma=lambda d: np.where(np.isfinite(d[y_se]) & (d[y_se] > 0), d[y_se],
-                                                   np.nanmedian(d[y_se][d[y_se] > 0]) if (d[y_se] > 0).any() else 1.0))
+SELECTION_COLUMNS = ("usable", "unusable_reason", "steady", "quasi_static", "inertial_number")
 
 
-def _fit(model, names, x, y, sigma, p0, bounds) -> dict:
-    n, k = len(x), len(names)
-    if n <= k:
-        return {"status": f"not fitted: {n} usable points for {k} parameters", "n_points": int(n)}
-    popt, pcov = optimize.curve_fit(model, x, y, p0=p0, sigma=sigma, absolute_sigma=False,
-                                    bounds=bounds, maxfev=20000)
-    resid = (y - model(x, *popt)) / sigma
-    lo, hi = bounds
-    at_bound = [name for name, v, a, b in zip(names, popt, lo, hi)
-                if np.isclose(v, a, rtol=1e-6, atol=1e-12) or np.isclose(v, b, rtol=1e-6, atol=1e-12)]
-    status = "ok" if not at_bound else (
-        f"ok, but {', '.join(at_bound)} at the bound of the search: the data do not constrain "
-        f"{'it' if len(at_bound) == 1 else 'them'} (flat or too narrow in I)")
-    out = {"status": status, "n_points": int(n), "parameters_at_bound": at_bound,
-           "reduced_chi2": float(np.sum(resid**2) / (n - k)),
-           "covariance": pcov.tolist(), "parameters": list(names)}
-    for name, val, se in zip(names, popt, np.sqrt(np.diag(pcov))):
-        out[name] = float(val)
-        out[f"{name}_se"] = float(se)
+def select_points(df: pd.DataFrame, y: str = "mu", include_unsteady: bool = False,
+                  include_quasi_static: bool = False) -> tuple[pd.DataFrame, dict]:
+    """The rows a fit of ``y`` against I uses, and how many rows each criterion removed.
+
+    Criteria, applied in this order (each count is taken among the rows the earlier ones left):
+    ``not usable`` (the reduction's ``usable`` flag, broken down by ``unusable_reason``),
+    ``not steady`` (unless ``include_unsteady``), ``quasi-static`` (unless
+    ``include_quasi_static``), ``I <= 0`` (no place on a log-I law), and
+    ``no positive finite {y}_se`` (a zero or missing error bar would get infinite weight)."""
+    missing = [c for c in (*SELECTION_COLUMNS, y, f"{y}_se") if c not in df]
+    if missing:
+        raise ValueError(f"rheology table lacks the column(s) {', '.join(missing)} that the fit "
+                         "selection needs (written by the reduction)")
+    usable = df.usable.astype(bool)
+    reasons = df.loc[~usable, "unusable_reason"].fillna("").astype(str).replace("", "no reason given")
+    criteria = [("not usable", ~usable),
+                ("not steady", ~df.steady.astype(bool) if not include_unsteady else None),
+                ("quasi-static", df.quasi_static.astype(bool) if not include_quasi_static else None),
+                ("I <= 0", ~(df.inertial_number > 0)),
+                (f"no positive finite {y}_se", ~(np.isfinite(df[f"{y}_se"]) & (df[f"{y}_se"] > 0)
+                                                 & np.isfinite(df[y])))]
+    keep = pd.Series(True, index=df.index)
+    removed = {}
+    for name, drop in criteria:
+        if drop is None:
+            continue
+        removed[name] = int((keep & drop).sum())
+        keep &= ~drop
+    selection = {"n_rows": int(len(df)), "removed": removed,
+                 "unusable_reasons": {str(k): int(v) for k, v in reasons.value_counts().items()},
+                 "include_unsteady": bool(include_unsteady),
+                 "include_quasi_static": bool(include_quasi_static)}
+    return df[keep], selection
+
+
+def _at_bound(value, lower, upper) -> bool:
+    return bool(np.isclose(value, lower, rtol=1e-6, atol=1e-12) or np.isclose(value, upper, rtol=1e-6, atol=1e-12))
+
+
+def _problems(names, popt, se, lo, hi) -> list[str]:
+    """What keeps the parameters from being constrained: a standard error not below
+    MAX_RELATIVE_SE of the value (or not finite), or a value at a bound of the search."""
+    out = []
+    for name, v, s, a, b in zip(names, popt, se, lo, hi):
+        if _at_bound(v, a, b):
+            out.append(f"{name} = {v:.3g} at the bound of the search [{a:g}, {b:g}]")
+        elif not np.isfinite(s):
+            out.append(f"{name} has no finite standard error")
+        elif not s < MAX_RELATIVE_SE * abs(v):
+            out.append(f"{name} = {v:.3g} +- {s:.2g}: standard error not below {MAX_RELATIVE_SE:g} of the value")
     return out
+
+
+def _fit(model, names, d, y, p0, bounds) -> dict:
+    x, yv, sigma = d.inertial_number.to_numpy(), d[y].to_numpy(), d[f"{y}_se"].to_numpy()
+    n, k = len(x), len(names)
+    out = {"n_points": int(n), "parameters": list(names),
+           "I_range_used": [float(x.min()), float(x.max())] if n else None}
+    if n <= k:
+        return {"status": f"not fitted: {n} usable points for {k} parameters", **out}
+    try:
+        # absolute_sigma=False: the covariance is scaled by the reduced chi-square.
+        popt, pcov = optimize.curve_fit(model, x, yv, p0=p0, sigma=sigma, absolute_sigma=False,
+                                        bounds=bounds, maxfev=20000)
+    except (RuntimeError, ValueError) as exc:
+        return {"status": f"not fitted: least squares failed ({exc})", **out}
+    se = np.sqrt(np.diag(pcov))
+    resid = (yv - model(x, *popt)) / sigma
+    lo, hi = bounds
+    problems = _problems(names, popt, se, lo, hi)
+    out.update(problems=problems, relative_se_threshold=MAX_RELATIVE_SE,
+               parameters_at_bound=[nm for nm, v, a, b in zip(names, popt, lo, hi) if _at_bound(v, a, b)],
+               reduced_chi2=float(np.sum(resid**2) / (n - k)), covariance_scaled_by_reduced_chi2=True,
+               covariance=np.where(np.isfinite(pcov), pcov, np.nan).tolist())
+    for name, val, s in zip(names, popt, se):
+        out[name] = float(val)
+        out[f"{name}_se"] = float(s)
+    out["status"] = "ok"
+    return out
+
+
+def _status(res: dict) -> dict:
+    """``ok`` when nothing is wrong, else ``not constrained: <every problem>``."""
+    if res.get("problems"):
+        res["status"] = "not constrained: " + "; ".join(res["problems"])
+    return res
 
 
 def confidence_band(model, params: dict, x, level: float = 0.95):
     """Pointwise confidence band of a fitted curve by the delta method [lower, upper]."""
     names = params["parameters"]
     p = np.array([params[k] for k in names])
-    cov = np.array(params["covariance"])
+    cov = np.array(params["covariance"], dtype=float)
     x = np.asarray(x, dtype=float)
     f0 = model(x, *p)
     jac = np.empty((x.size, p.size))
@@ -58,29 +129,31 @@ def confidence_band(model, params: dict, x, level: float = 0.95):
     return f0 - half, f0 + half
 
 
-def fit_mu_of_I(df: pd.DataFrame) -> dict:
-    d = _usable(df, "mu", "mu_se")
-    if len(d) == 0:
-        return {"status": "not fitted: no point with I > 0", "n_points": 0}
-    x, y = d.inertial_number.to_numpy(), d.mu.to_numpy()
-    p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(x))]
-    res = _fit(rheologies.mu_of_I, ["mu_0", "mu_inf", "I_0"], x, y, d._sigma.to_numpy(), p0,
-               ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]))
-    res["n_excluded"] = int(len(df) - len(d))
-    res["model"] = "mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)"
-    return res
+def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False) -> dict:
+    """mu(I) fit to the rows :func:`select_points` keeps. Besides the per-parameter checks,
+    ``ok`` needs mu_0 < mu_inf (friction rising with I) and I_0 inside the I range of the
+    points used (otherwise the crossover is extrapolated)."""
+    d, selection = select_points(df, "mu", include_unsteady, include_quasi_static)
+    y = d.mu.to_numpy()
+    p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(d.inertial_number))] if len(d) else None
+    res = _fit(rheologies.mu_of_I, ["mu_0", "mu_inf", "I_0"], d, "mu", p0, ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]))
+    if "mu_0" in res:
+        if not res["mu_0"] < res["mu_inf"]:
+            res["problems"].append(f"mu_0 = {res['mu_0']:.3g} not below mu_inf = {res['mu_inf']:.3g}")
+        lo, hi = res["I_range_used"]
+        if not lo <= res["I_0"] <= hi:
+            res["problems"].append(f"I_0 = {res['I_0']:.3g} outside the I range of the points [{lo:.3g}, {hi:.3g}]")
+    res.update(selection=selection, model="mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)")
+    return _status(res)
 
 
-def fit_phi_of_I(df: pd.DataFrame) -> dict:
-    d = _usable(df, "phi", "phi_se")
-    if len(d) == 0:
-        return {"linear": {"status": "not fitted: no point with I > 0", "n_points": 0},
-                "tanh": {"status": "not fitted: no point with I > 0", "n_points": 0}}
-    x, y, s = d.inertial_number.to_numpy(), d.phi.to_numpy(), d._sigma.to_numpy()
-    lin = _fit(rheologies.phi_linear, ["phi_0", "c_phi"], x, y, s, [float(np.max(y)), 0.1],
-               ([0.0, -10.0], [1.0, 100.0]))
+def fit_phi_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False) -> dict:
+    """Linear and tanh phi(I) fits to the rows :func:`select_points` keeps."""
+    d, selection = select_points(df, "phi", include_unsteady, include_quasi_static)
+    phi_max = float(d.phi.max()) if len(d) else None
+    lin = _fit(rheologies.phi_linear, ["phi_0", "c_phi"], d, "phi", [phi_max, 0.1], ([0.0, -10.0], [1.0, 100.0]))
     lin["model"] = "phi = phi_0 - c_phi I"
-    tanh = _fit(rheologies.phi_tanh, ["phi_0", "c_1", "c_2"], x, y, s, [float(np.max(y)), 0.1, 1.0],
+    tanh = _fit(rheologies.phi_tanh, ["phi_0", "c_1", "c_2"], d, "phi", [phi_max, 0.1, 1.0],
                 ([0.0, -1.0, 1e-6], [1.0, 1.0, 1e3]))
     tanh["model"] = "phi = phi_0 - c_1 tanh(c_2 I^(1/2))"
-    return {"linear": lin, "tanh": tanh, "n_excluded": int(len(df) - len(d))}
+    return {"linear": _status(lin), "tanh": _status(tanh), "selection": selection}

@@ -64,17 +64,14 @@ def collect(steps_csvs, profiles_csvs, rheology_csv, profiles_csv):
 def fits(cfg, rheology_csv, version, mu_json, phi_json):
     df = pd.read_csv(rheology_csv)
     d = df[df.version == version]
-    if not cfg["fit"]["include_quasi_static"]:
-        d = d[~d.quasi_static.astype(bool)]
-    mu = fit.fit_mu_of_I(d)
-    phi = fit.fit_phi_of_I(d)
+    mu = fit.fit_mu_of_I(d, cfg["fit"]["include_unsteady"], cfg["fit"]["include_quasi_static"])
+    phi = fit.fit_phi_of_I(d, cfg["fit"]["include_unsteady"], cfg["fit"]["include_quasi_static"])
     for res in (mu, phi):
         res["version"] = version
-        res["includes_quasi_static"] = cfg["fit"]["include_quasi_static"]
     write_atomically(mu_json, json.dumps(mu, indent=2))
     write_atomically(phi_json, json.dumps(phi, indent=2))
-    log.info("version %s: mu(I) %s; phi(I) linear %s, tanh %s", version, mu.get("status"),
-             phi["linear"].get("status"), phi["tanh"].get("status"))
+    log.info("version %s: mu(I) %s (%d points; removed %s); phi(I) linear %s, tanh %s", version, mu["status"],
+             mu["n_points"], mu["selection"]["removed"], phi["linear"]["status"], phi["tanh"]["status"])
 
 
 def plot(rheology_csv, profiles_csv, mu_json, phi_json, version, out: dict):

@@ -1,32 +1,64 @@
-"""mu(I) and phi(I) fits recover known coefficients from noisy synthetic data."""
+"""mu(I) and phi(I) fits: known coefficients recovered from noisy synthetic data, the
+point selection, and a status that says `ok` only when every parameter is constrained."""
 
 import numpy as np
 import pandas as pd
 import pytest
+from numpy.testing import assert_allclose
 
 from floerheo import fit, rheologies
 
+TRUE_MU = {"mu_0": 0.3, "mu_inf": 0.7, "I_0": 0.05}
 
-def _synthetic(rng, n=60, noise=0.01):
-    I = np.logspace(-4, 0, n)
+
+def _synthetic(rng, n=60, noise=0.01, I=None):
+    """A table with the reduction's columns: steady, usable, flowing rows on the mu(I) law."""
+    I = np.logspace(-4, 0, n) if I is None else I
+    n = len(I)
     return pd.DataFrame({
         "inertial_number": I,
-        "mu": rheologies.mu_of_I(I, 0.3, 0.7, 0.05) + rng.normal(0, noise, n),
+        "mu": rheologies.mu_of_I(I, *TRUE_MU.values()) + rng.normal(0, noise, n),
         "mu_se": np.full(n, noise),
         "phi": rheologies.phi_tanh(I, 0.86, 0.08, 3.0) + rng.normal(0, noise / 4, n),
         "phi_se": np.full(n, noise / 4),
+        "usable": True, "unusable_reason": "", "steady": True, "quasi_static": False,
     })
 
 
 def test_mu_of_I_recovers_coefficients_within_their_errors():
     df = _synthetic(np.random.default_rng(5))
     res = fit.fit_mu_of_I(df)
-    assert res["status"] == "ok" and res["n_points"] == 60
-    for name, true in (("mu_0", 0.3), ("mu_inf", 0.7), ("I_0", 0.05)):
+    assert res["status"] == "ok" and res["n_points"] == 60 and res["problems"] == []
+    for name, true in TRUE_MU.items():
         assert abs(res[name] - true) < 4 * res[f"{name}_se"], name
+        assert res[f"{name}_se"] < fit.MAX_RELATIVE_SE * res[name]
     assert 0.5 < res["reduced_chi2"] < 1.6
+    assert res["I_range_used"] == [pytest.approx(1e-4), pytest.approx(1.0)]
     cov = np.array(res["covariance"])
     assert cov.shape == (3, 3) and np.allclose(cov, cov.T)
+
+
+def test_covariance_is_scaled_by_the_reduced_chi_square():
+    """Error bars 10x too large: reduced chi-square falls 100x, the parameters' standard
+    errors stay (they follow the scatter, not the stated error bars)."""
+    df = _synthetic(np.random.default_rng(9))
+    res = fit.fit_mu_of_I(df)
+    wide = fit.fit_mu_of_I(df.assign(mu_se=df.mu_se * 10))
+    assert_allclose(wide["reduced_chi2"], res["reduced_chi2"] / 100, rtol=1e-6)
+    for name in TRUE_MU:
+        assert_allclose(wide[f"{name}_se"], res[f"{name}_se"], rtol=1e-4)
+    assert res["covariance_scaled_by_reduced_chi2"]
+
+
+def test_points_are_weighted_by_their_standard_errors():
+    """An outlier with a large block error barely moves the fit; with a small one it pulls it."""
+    df = _synthetic(np.random.default_rng(10), noise=0.005)
+    out = df.iloc[[-1]].assign(inertial_number=1e-3, mu=0.9)
+    heavy = fit.fit_mu_of_I(pd.concat([df, out.assign(mu_se=0.001)], ignore_index=True))
+    light = fit.fit_mu_of_I(pd.concat([df, out.assign(mu_se=10.0)], ignore_index=True))
+    clean = fit.fit_mu_of_I(df)
+    assert abs(light["mu_0"] - clean["mu_0"]) < 0.1 * clean["mu_0_se"]
+    assert abs(heavy["mu_0"] - clean["mu_0"]) > 5 * clean["mu_0_se"]
 
 
 def test_band_covers_the_true_curve():
@@ -34,31 +66,93 @@ def test_band_covers_the_true_curve():
     res = fit.fit_mu_of_I(df)
     grid = np.logspace(-4, 0, 50)
     lo, hi = fit.confidence_band(rheologies.mu_of_I, res, grid)
-    truth = rheologies.mu_of_I(grid, 0.3, 0.7, 0.05)
+    truth = rheologies.mu_of_I(grid, *TRUE_MU.values())
     assert np.mean((lo <= truth) & (truth <= hi)) > 0.9
     assert np.all(hi > lo)
 
 
 def test_phi_fits_both_forms():
-    res = fit.fit_phi_of_I(_synthetic(np.random.default_rng(7)))
-    assert res["linear"]["status"] == "ok" and res["tanh"]["status"] == "ok"
+    res = fit.fit_phi_of_I(_synthetic(np.random.default_rng(7), noise=0.002))
+    assert res["linear"]["status"] == "ok" and res["tanh"]["status"] == "ok", (res["linear"], res["tanh"])
     assert res["tanh"]["phi_0"] == pytest.approx(0.86, abs=4 * res["tanh"]["phi_0_se"] + 1e-3)
     assert res["linear"]["c_phi"] > 0
 
 
 def test_too_few_points_are_reported_not_fitted():
-    df = _synthetic(np.random.default_rng(8)).iloc[:3]
+    df = _synthetic(np.random.default_rng(8)).iloc[:4]
     df.loc[df.index[0], "inertial_number"] = -1e-4  # a point with V_top < 0 has no I
     res = fit.fit_mu_of_I(df)
-    assert res["status"].startswith("not fitted") and res["n_excluded"] == 1
+    assert res["status"] == "not fitted: 3 usable points for 3 parameters"
+    assert res["selection"]["removed"]["I <= 0"] == 1
 
 
+def test_selection_counts_every_criterion_and_excludes_unsteady_rows_by_default():
+    """Rows that are not usable, not steady or quasi-static carry mu values far off the law:
+    the default selection drops each kind and counts it; include_unsteady brings the
+    non-steady rows back, include_quasi_static the creeping ones."""
+    rng = np.random.default_rng(11)
+    good = _synthetic(rng, n=30)
+    bad = pd.concat([
+        _synthetic(rng, n=3).assign(usable=False, unusable_reason="pressure not held", mu=2.0),
+        _synthetic(rng, n=1).assign(usable=False, unusable_reason="phi outside (0, 1)", mu=np.nan),
+        _synthetic(rng, n=4).assign(steady=False, mu=0.05),
+        _synthetic(rng, n=2).assign(quasi_static=True, mu=1.2),
+        _synthetic(rng, n=2).assign(quasi_static=True, steady=False, mu=1.2),
+        _synthetic(rng, n=1).assign(mu_se=0.0),
+    ], ignore_index=True)
+    df = pd.concat([good, bad], ignore_index=True)
+    kept, sel = fit.select_points(df)
+    assert len(kept) == 30 and kept.index.equals(good.index)
+    assert sel["removed"] == {"not usable": 4, "not steady": 6, "quasi-static": 2, "I <= 0": 0,
+                              "no positive finite mu_se": 1}
+    assert sel["unusable_reasons"] == {"pressure not held": 3, "phi outside (0, 1)": 1}
+    kept, sel = fit.select_points(df, include_unsteady=True)
+    assert len(kept) == 34 and "not steady" not in sel["removed"] and sel["removed"]["quasi-static"] == 4
+    kept, sel = fit.select_points(df, include_unsteady=True, include_quasi_static=True)
+    assert len(kept) == 38
+    res = fit.fit_mu_of_I(df)
+    assert res["status"] == "ok" and res["n_points"] == 30 and res["selection"] == fit.select_points(df)[1]
+    for name, true in TRUE_MU.items():
+        assert abs(res[name] - true) < 4 * res[f"{name}_se"], name
 
-def test_unconstrained_parameters_are_reported_at_the_bounds():
-    """mu growing linearly in I has no plateau: mu_inf runs to the search bound and the
-    status says the data do not constrain it."""
+
+def test_selection_names_a_missing_column():
+    with pytest.raises(ValueError, match="steady"):
+        fit.select_points(_synthetic(np.random.default_rng(0)).drop(columns="steady"))
+
+
+def test_parameter_at_the_search_bound_is_not_ok():
+    """mu growing linearly in I has no plateau: mu_inf runs to the search bound."""
     I = np.logspace(-3, 0, 20)
-    df = pd.DataFrame({"inertial_number": I, "mu": 0.3 + 5.0 * I, "mu_se": np.full(20, 0.01)})
+    df = _synthetic(np.random.default_rng(1), I=I).assign(mu=0.3 + 5.0 * I)
     res = fit.fit_mu_of_I(df)
     assert "mu_inf" in res["parameters_at_bound"]
-    assert res["status"].startswith("ok, but") and "do not constrain" in res["status"]
+    assert res["status"].startswith("not constrained") and "mu_inf" in res["status"] and "bound" in res["status"]
+    assert np.isfinite(res["mu_inf"]) and "mu_inf_se" in res  # the numbers stay in the JSON
+
+
+def test_falling_friction_with_a_huge_error_is_not_ok():
+    """A narrow I range where mu falls with I (version B's demo: mu_0 = 0.59 +- 5.9 > mu_inf
+    = 0.33 was called ok): the status names mu_0 > mu_inf and the unconstrained errors."""
+    I = np.logspace(-1.3, -0.8, 12)
+    df = _synthetic(np.random.default_rng(2), I=I).assign(mu=0.45 - 0.3 * I + np.random.default_rng(3).normal(0, 0.01, 12))
+    res = fit.fit_mu_of_I(df)
+    assert res["status"].startswith("not constrained")
+    assert "not below mu_inf" in res["status"]
+    assert any("standard error not below" in p or "bound" in p for p in res["problems"])
+    assert res["mu_0"] > res["mu_inf"]
+
+
+def test_I_0_outside_the_data_is_not_ok():
+    """Points only on the plateau above the crossover (I >> I_0): I_0 is extrapolated."""
+    I = np.logspace(-0.5, 0, 15)
+    df = _synthetic(np.random.default_rng(4), I=I, noise=0.0005)
+    res = fit.fit_mu_of_I(df)
+    assert res["status"].startswith("not constrained")
+    assert any(p.startswith("I_0") for p in res["problems"]), res["problems"]
+
+
+@pytest.mark.parametrize("relative_se, ok", [(0.49, True), (0.51, False)])
+def test_relative_error_threshold(relative_se, ok):
+    problems = fit._problems(["a"], [2.0], [2.0 * relative_se], [-10.0], [10.0])
+    assert (problems == []) == ok
