@@ -1,7 +1,16 @@
-"""The figure set of spec section 7, one set per forcing version (matplotlib, PNG)."""
+"""The figure set of spec section 7, one set per forcing version (matplotlib, PNG).
+
+Every row of ``rheology.csv`` is drawn in one of four states (:func:`point_state`):
+steady flowing (filled), quasi-static (hollow), not steady (crosses, ``x`` wall and ``+``
+Lees-Edwards) and not usable (grey, with the reduction's reason in the legend). Colour
+marks the floe set (alpha, beta), marker shape the shear mode. Each figure function
+returns its (saved, closed) Figure; the artists that carry data have a ``gid`` naming what
+they show, so the data behind every curve can be read back and checked.
+"""
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -10,8 +19,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from . import fit, rheologies  # noqa: E402
+
+MODE_MARKERS = {"wall": "o", "lees_edwards": "s"}
+UNSTEADY_MARKERS = {"wall": "x", "lees_edwards": "+"}
+MODE_NAMES = {"wall": "wall-driven", "lees_edwards": "Lees-Edwards"}
+UNUSABLE_GREY = "0.7"
+STATES = ("steady", "quasi_static", "unsteady", "unusable")
+STATE_NAMES = {"steady": "steady, flowing", "quasi_static": "quasi-static (creep)", "unsteady": "not steady"}
+RATE_SE = {"layer": "gamma_dot_layer_se", "boundary": "gamma_dot_se"}
 
 
 def _save(fig, path):
@@ -20,130 +38,317 @@ def _save(fig, path):
     fig.savefig(tmp, dpi=120, bbox_inches="tight")
     plt.close(fig)
     tmp.replace(path)
+    return fig
 
 
-MODE_MARKERS = {"wall": "o", "lees_edwards": "s"}
+def point_state(df: pd.DataFrame) -> pd.Series:
+    """``unusable``, else ``quasi_static``, else ``unsteady``, else ``steady`` per row."""
+    state = np.where(~df.usable.astype(bool), "unusable",
+                     np.where(df.quasi_static.astype(bool), "quasi_static",
+                              np.where(~df.steady.astype(bool), "unsteady", "steady")))
+    return pd.Series(state, index=df.index)
 
 
-def _markers(ax, df, x, y, label_by="beta", xerr=None, yerr=None):
-    """Dense points filled, quasi-static points hollow; one colour per ``label_by`` value and,
-    when a table holds both shear modes, one marker per mode (circles wall, squares Lees-Edwards)."""
-    colours = plt.cm.viridis(np.linspace(0, 0.9, max(df[label_by].nunique(), 1)))
-    modes = df.shear_mode if "shear_mode" in df else pd.Series("wall", index=df.index)
-    several = modes.nunique() > 1
-    for c, (val, d) in zip(colours, df.groupby(label_by)):
-        for (mode, qs), dd in d.groupby([modes.loc[d.index], d.quasi_static.astype(bool)]):
-            ax.errorbar(dd[x], dd[y], xerr=None if xerr is None else dd[xerr], yerr=None if yerr is None else dd[yerr],
-                        fmt=MODE_MARKERS.get(mode, "o"), ms=5, mfc="none" if qs else c, mec=c, ecolor=c,
-                        alpha=0.85, lw=0.8,
-                        label=f"{label_by} = {val:g}" + (f", {mode}" if several else "")
-                        + (" (quasi-static)" if qs else ""))
+def _modes(df: pd.DataFrame) -> pd.Series:
+    return df.shear_mode.astype(str)
+
+
+def _floe_set_colours(df: pd.DataFrame) -> dict:
+    """One colour per floe set (alpha, beta), so that sets of different alpha are never mixed."""
+    sets = sorted({(float(a), float(b)) for a, b in zip(df.alpha, df.beta)})
+    cmap = plt.cm.tab10 if len(sets) <= 10 else plt.cm.viridis
+    cols = cmap(np.arange(len(sets)) if len(sets) <= 10 else np.linspace(0, 0.95, len(sets)))
+    return dict(zip(sets, cols))
+
+
+def _set_label(alpha, beta) -> str:
+    return rf"$\alpha$ = {alpha:g}, $\beta$ = {beta:g} m"
+
+
+def _points(ax, df, x, y, xerr=None, yerr=None, creep_error_bars=True):
+    """Draw every row of ``df`` at (x, y) in its state, coloured by floe set; returns the
+    colours used, for the legend. Unusable rows and (with ``creep_error_bars=False``)
+    quasi-static ones are drawn without error bars."""
+    colours = _floe_set_colours(df)
+    state, mode = point_state(df), _modes(df)
+    for (st, md, a, b), d in df.groupby([state, mode, df.alpha.astype(float), df.beta.astype(float)]):
+        c = UNUSABLE_GREY if st == "unusable" else colours[(a, b)]
+        bars = st != "unusable" and (creep_error_bars or st != "quasi_static")
+        marker = UNSTEADY_MARKERS.get(md, "x") if st == "unsteady" else MODE_MARKERS.get(md, "o")
+        cont = ax.errorbar(d[x], d[y], xerr=d[xerr] if bars and xerr else None, yerr=d[yerr] if bars and yerr else None,
+                           fmt=marker, ms=4 if st == "unusable" else 5, mfc="none" if st == "quasi_static" else c,
+                           mec=c, ecolor=c, alpha=0.9, lw=0.8, zorder=1 if st == "unusable" else 2)
+        cont.lines[0].set_gid(f"points|{st}|{md}|{a:g}|{b:g}")
+    return colours
+
+
+def _legend(ax, df, colours, extra=(), y=None, **kw):
+    """Proxy legend: floe-set colours, shear-mode markers, point states (with counts), the
+    unusable rows' reasons (and how many of them lie outside the y limits of column ``y``),
+    then ``extra`` handles (curves)."""
+    state, handles = point_state(df), []
+    for (a, b), c in colours.items():
+        handles.append(Line2D([], [], ls="", marker="o", color=c, label=_set_label(a, b)))
+    for md in sorted(_modes(df).unique()):
+        handles.append(Line2D([], [], ls="", marker=MODE_MARKERS.get(md, "o"), color="k",
+                              label=MODE_NAMES.get(md, md)))
+    for st, name in STATE_NAMES.items():
+        if (state == st).any():
+            mk = "o" if st != "unsteady" else "x"
+            handles.append(Line2D([], [], ls="", marker=mk, color="k", mfc="none" if st == "quasi_static" else "k",
+                                  label=f"{name} ({(state == st).sum()})"))
+    bad = df[state == "unusable"]
+    if len(bad):
+        reasons = ", ".join(f"{r} ({n})" for r, n in bad.unusable_reason.fillna("").value_counts().items())
+        if y is not None:
+            lo, hi = ax.get_ylim()
+            outside = int(((bad[y] < lo) | (bad[y] > hi)).sum())
+            reasons += f"; {outside} outside the axes" if outside else ""
+        handles.append(Line2D([], [], ls="", marker="o", ms=4, color=UNUSABLE_GREY,
+                              label=textwrap.fill(f"not usable: {reasons}", 40)))
+    ax.legend(handles=handles + list(extra), fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+              borderaxespad=0.0, **kw)
+
+
+def _fit_text(name: str, res: dict) -> str:
+    sel = res.get("selection", {})
+    removed = ", ".join(f"{k} {v}" for k, v in sel.get("removed", {}).items() if v)
+    return textwrap.fill(f"{name}: {res.get('status', 'no fit')} [{res.get('n_points', 0)} points"
+                         + (f"; removed: {removed}" if removed else "") + "]", 90)
+
+
+def _draw_fit(ax, model, res: dict, styles: tuple, label: str):
+    """The fitted curve over the I range of the points used only: black in ``styles[0]`` with
+    its 95 % band when the status is ``ok``, grey in ``styles[1]`` without a band otherwise.
+    Returns the legend handle."""
+    if not all(k in res for k in res.get("parameters", ["?"])) or not res.get("I_range_used"):
+        return None
+    grid = np.logspace(*np.log10(res["I_range_used"]), 200)
+    p = [res[k] for k in res["parameters"]]
+    ok = res["status"] == "ok"
+    if ok:
+        lo, hi = fit.confidence_band(model, res, grid)
+        ax.fill_between(grid, lo, hi, color="0.6", alpha=0.35, lw=0, gid=f"band|{label}")
+    (line,) = ax.plot(grid, model(grid, *p), styles[0] if ok else styles[1], color="k" if ok else "0.45", lw=1.4,
+                      gid=f"fit|{label}", label=label + ("" if ok else " (not constrained)"))
+    return line
 
 
 def _against_I(df: pd.DataFrame, y: str):
-    """Figure with the points of ``y`` against I > 0 and a log grid of I spanning them."""
+    """Figure with every row of ``y`` against I > 0 on a log axis; y limits from the usable points."""
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    d = df[df.inertial_number > 0]
-    _markers(ax, d, "inertial_number", y, yerr=f"{y}_se")
-    grid = None
-    if len(d):
-        grid = np.logspace(np.log10(d.inertial_number.min()) - 0.3, np.log10(d.inertial_number.max()) + 0.3, 200)
+    d = df[(df.inertial_number > 0) & np.isfinite(df[y])]
+    colours = _points(ax, d, "inertial_number", y, yerr=f"{y}_se")
     ax.set_xscale("log")
-    ax.set_xlabel("inertial number $I$")
-    return fig, ax, d, grid
+    ax.set_xlabel(f"inertial number $I$ ({_definitions(d)})")
+    return fig, ax, d, colours
 
 
-def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str) -> None:
-    fig, ax, d, grid = _against_I(df, "mu")
-    if grid is not None:
-        if fit_result.get("status", "").startswith("ok"):
-            args = [fit_result[k] for k in ("mu_0", "mu_inf", "I_0")]
-            lo, hi = fit.confidence_band(rheologies.mu_of_I, fit_result, grid)
-            ax.fill_between(grid, lo, hi, color="0.6", alpha=0.35, label="95 % band")
-            ax.plot(grid, rheologies.mu_of_I(grid, *args), "k-",
-                    label=r"$\mu(I)$: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g" % tuple(args))
-        ax.axhline(rheologies.hibler_vp_mu(2.0), color="tab:red", ls="--", label="Hibler VP, e = 2")
-        ax.axhline(rheologies.COLLISIONAL_MU_VPRIME_EQ_GDOT_D, color="tab:blue", ls=":",
-                   label=r"collisional (SHL87), $v'/d=\dot\gamma$")
-        coll = rheologies.collisional_mu(d.gamma_dot_per_s, d.d_a_m, d.v_fluct_rms_m_s)
-        ax.plot(d.inertial_number, coll, "x", color="tab:blue", ms=4, label="collisional (SHL87), measured $v'$")
+def _length_definition(df: pd.DataFrame) -> str:
+    return "/".join(sorted(df.inertial_length_definition.dropna().astype(str).unique()))
+
+
+def _rate_definition(df: pd.DataFrame) -> str:
+    return "/".join(sorted(df.shear_rate_definition.dropna().astype(str).unique()))
+
+
+def _definitions(df: pd.DataFrame) -> str:
+    """The d_a and rate the table's I uses, e.g. 'd_a truncated, layer rate'."""
+    return f"$d_a$ {_length_definition(df)}, {_rate_definition(df)} rate"
+
+
+def _limits_from_usable(ax, d: pd.DataFrame, y: str, include=()):
+    """y limits spanning the usable points with their error bars (and the values in ``include``),
+    so that neither a band nor a wild unusable row sets the scale."""
+    u = d[d.usable.astype(bool)]
+    vals = np.concatenate([(u[y] - u[f"{y}_se"].fillna(0)).to_numpy(), (u[y] + u[f"{y}_se"].fillna(0)).to_numpy(),
+                           np.asarray(include, dtype=float)])
+    vals = vals[np.isfinite(vals)]
+    if len(vals):
+        lo, hi = vals.min(), vals.max()
+        pad = 0.08 * max(hi - lo, 1e-3)
+        ax.set_ylim(lo - pad, hi + pad)
+
+
+def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
+    fig, ax, d, colours = _against_I(df, "mu")
+    extra = [h for h in [_draw_fit(ax, rheologies.mu_of_I, fit_result, ("-", "--"), r"$\mu(I)$ fit")] if h is not None]
+    if fit_result.get("status") == "ok":
+        extra[-1].set_label(r"$\mu(I)$: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g, 95 %% band"
+                            % tuple(fit_result[k] for k in ("mu_0", "mu_inf", "I_0")))
+    mu_vp = rheologies.hibler_vp_mu(2.0)
+    extra.append(ax.axhline(mu_vp, color="tab:red", ls="--", lw=1, label=f"Hibler VP, e = 2: $\\mu$ = {mu_vp:g}"))
+    extra.append(ax.axhline(rheologies.COLLISIONAL_MU_VPRIME_EQ_GDOT_D, color="tab:blue", ls=":", lw=1,
+                            label=r"collisional (SHL87), $v'/d=\dot\gamma$: $\mu$ = %.2f"
+                            % rheologies.COLLISIONAL_MU_VPRIME_EQ_GDOT_D))
+    flowing = d[point_state(d).isin(["steady", "unsteady"]) & np.isfinite(d.v_fluct_rms_m_s)]
+    if len(flowing):
+        coll = rheologies.collisional_mu(flowing.shear_rate_per_s, flowing.inertial_length_m, flowing.v_fluct_rms_m_s)
+        (h,) = ax.plot(flowing.inertial_number, coll, "d", mfc="none", color="tab:blue", ms=4,
+                       gid="collisional_measured", label="collisional (SHL87), measured $v'$")
+        extra.append(h)
+    _limits_from_usable(ax, d, "mu", include=[0.0, mu_vp])
     ax.set_ylabel(r"$\mu = \tau^c / p^c$")
-    ax.set_title(f"version {version}")
-    ax.set_ylim(bottom=min(0.0, float(np.nanmin(d.mu)) - 0.05) if len(d) else 0.0, top=1.6)
-    ax.legend(fontsize=7, loc="upper left")
-    _save(fig, path)
+    ax.set_title(f"version {version}", fontsize=10)
+    ax.text(0.0, -0.16, _fit_text("fit", fit_result), transform=ax.transAxes, va="top", fontsize=7, gid="status")
+    _legend(ax, d, colours, extra, y="mu")
+    return _save(fig, path)
 
 
-def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str) -> None:
-    fig, ax, d, grid = _against_I(df, "phi")
-    if grid is not None:
-        for key, model, style in (("linear", rheologies.phi_linear, "k-"), ("tanh", rheologies.phi_tanh, "k--")):
-            res = fits.get(key, {})
-            if res.get("status", "").startswith("ok"):
-                p = [res[k] for k in res["parameters"]]
-                lo, hi = fit.confidence_band(model, res, grid)
-                ax.fill_between(grid, lo, hi, color="0.6", alpha=0.25)
-                ax.plot(grid, model(grid, *p), style, label=res["model"])
+def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str):
+    fig, ax, d, colours = _against_I(df, "phi")
+    extra, lines = [], []
+    for key, model, style in (("linear", rheologies.phi_linear, ("-", "--")), ("tanh", rheologies.phi_tanh, ("-.", ":"))):
+        res = fits.get(key, {})
+        h = _draw_fit(ax, model, res, style, res.get("model", key))
+        extra += [h] if h is not None else []
+        lines.append(_fit_text(key, {**res, "selection": fits.get("selection", {})}))
+    _limits_from_usable(ax, d, "phi")
     ax.set_ylabel(r"concentration $\phi$ (sheared region)")
-    ax.set_title(f"version {version}")
-    ax.legend(fontsize=7)
-    _save(fig, path)
+    ax.set_title(f"version {version}", fontsize=10)
+    ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, gid="status")
+    _legend(ax, d, colours, extra, y="phi")
+    return _save(fig, path)
 
 
-def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str) -> None:
+def _rate_se(df: pd.DataFrame) -> pd.Series:
+    """Standard error of the rate each row's I uses (``shear_rate_definition``)."""
+    se = pd.Series(np.nan, index=df.index)
+    for definition, col in RATE_SE.items():
+        rows = df.shear_rate_definition == definition
+        se[rows] = df.loc[rows, col]
+    return se
+
+
+def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str):
+    """tau^c against the shear rate per pressure, log-log: flowing rows with error bars,
+    creeping rows hollow without (their relative errors are large and would hide the
+    flowing branch); rows with a rate or tau^c <= 0 cannot sit on log axes and are counted."""
     pressures = sorted(df.pressure_target_Pa.unique())
-    fig, axes = plt.subplots(1, len(pressures), figsize=(4.8 * len(pressures), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(pressures), figsize=(5.2 * len(pressures) + 2.2, 4.2), squeeze=False)
+    df = df.assign(_rate_se=_rate_se(df))
     for ax, p in zip(axes[0], pressures):
         d = df[df.pressure_target_Pa == p]
-        _markers(ax, d, "gamma_dot_per_s", "tau_c_Pa", xerr="gamma_dot_se", yerr="tau_c_se")
-        ax.set_xscale("symlog", linthresh=max(1e-6, float(np.nanmedian(np.abs(d.gamma_dot_per_s))) / 10))
-        ax.set_xlabel(r"$\dot\gamma$ [s$^{-1}$]")
+        shown = d[(d.shear_rate_per_s > 0) & (d.tau_c_Pa > 0)]
+        colours = _points(ax, shown, "shear_rate_per_s", "tau_c_Pa", xerr="_rate_se", yerr="tau_c_se",
+                          creep_error_bars=False)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(rf"shear rate $\dot\gamma$ ({_rate_definition(d)}) [s$^{{-1}}$]")
         ax.set_ylabel(r"$\tau^c$ [Pa]")
-        ax.set_title(f"version {version}, p = {p:g} Pa (hollow: quasi-static)")
-        ax.legend(fontsize=7)
-    _save(fig, path)
+        ax.set_title(f"version {version}, p = {p:g} Pa", fontsize=10)
+        if len(d) > len(shown):
+            ax.text(0.02, 0.98, f"{len(d) - len(shown)} rows with rate or $\\tau^c$ <= 0 not shown",
+                    transform=ax.transAxes, va="top", fontsize=7, gid="not_shown")
+    _legend(axes[0, -1], df, _floe_set_colours(df))
+    return _save(fig, path)
 
 
-def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str) -> None:
-    fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.0))
-    # Colour by the forcing step: theta (wall mode) or the target I (lees_edwards).
-    by_theta = df.theta_deg.notna().any()
-    colour = df.theta_deg if by_theta else np.log10(df.inertial_number_target)
-    for ax, x, label in ((axes[0], "d_a_m", "$d_a$ [m]"), (axes[1], "alpha", r"$\alpha$")):
-        sc = ax.scatter(df[x], df.gamma_dot_per_s, c=colour, cmap="plasma", s=18)
+BETA_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "h")
+# plasma without its pale yellow end, which hollow markers on white would hide.
+STEP_CMAP = matplotlib.colors.ListedColormap(plt.cm.plasma(np.linspace(0.0, 0.88, 256)))
+
+
+def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
+    """Shear rate against d_a and alpha, coloured by the forcing step (theta for the wall
+    mode; the target I for Lees-Edwards, shown only where the table has no wall rows since
+    there the rate is imposed); marker per beta, hollow quasi-static, a cross over rows not
+    steady, grey rows not usable."""
+    wall = df[df.shear_mode == "wall"]
+    d = wall if len(wall) else df
+    by_theta = len(wall) > 0
+    step = d.theta_deg if by_theta else np.log10(d.inertial_number_target)
+    norm = matplotlib.colors.Normalize(float(step.min()), float(step.max()))
+    colours = STEP_CMAP(norm(step.to_numpy()))
+    state = point_state(d)
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.2), sharey=True)
+    betas = sorted(d.beta.unique())
+    # Side by side per beta on the alpha axis, so that the sets of one alpha do not overlap.
+    span = max(float(np.ptp(d.alpha)), 0.5)
+    dodge = {b: 0.03 * span * (n - (len(betas) - 1) / 2) for n, b in enumerate(betas)}
+    for ax, x, label in ((axes[0], "inertial_length_m", f"$d_a$ ({_length_definition(d)}) [m]"),
+                         (axes[1], "alpha", r"$\alpha$ (points of each $\beta$ side by side)")):
+        for beta, marker in zip(betas, BETA_MARKERS * len(betas)):
+            shift = dodge[beta] if x == "alpha" else 0.0
+            for st in STATES:
+                rows = ((d.beta == beta) & (state == st)).to_numpy()
+                if not rows.any():
+                    continue
+                c = np.tile(matplotlib.colors.to_rgba(UNUSABLE_GREY), (rows.sum(), 1)) if st == "unusable" else colours[rows]
+                ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker=marker, s=26, linewidths=1.0,
+                           facecolors="none" if st == "quasi_static" else c, edgecolors=c, gid=f"points|{st}|{beta:g}")
+                if st == "unsteady":
+                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker="x", s=14, c="k", linewidths=0.7)
         ax.set_xlabel(label)
-        ax.set_ylabel(r"$\dot\gamma$ [s$^{-1}$]")
         ax.set_yscale("symlog", linthresh=1e-5)
-    fig.colorbar(sc, ax=axes, label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$")
-    fig.suptitle(f"shear rate against floe size distribution, version {version}")
-    _save(fig, path)
+    axes[0].set_ylabel(rf"shear rate $\dot\gamma$ ({_rate_definition(d)}) [s$^{{-1}}$]")
+    handles = [Line2D([], [], ls="", marker=m, color="k", mfc="none", label=rf"$\beta$ = {b:g} m")
+               for b, m in zip(betas, BETA_MARKERS * len(betas))]
+    handles += [Line2D([], [], ls="", marker="o", color="k", label="flowing (filled)"),
+                Line2D([], [], ls="", marker="o", color="k", mfc="none", label="quasi-static (hollow)"),
+                Line2D([], [], ls="", marker="x", color="k", label="not steady"),
+                Line2D([], [], ls="", marker="o", color=UNUSABLE_GREY, label="not usable")]
+    axes[1].legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.3, 1.0), borderaxespad=0.0)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=STEP_CMAP), ax=axes, label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$", pad=0.02)
+    fig.suptitle(f"shear rate against floe size distribution, version {version}"
+                 + ("" if by_theta or len(wall) == len(df) else " (Lees-Edwards rows: imposed rate, not shown)"))
+    return _save(fig, path)
 
 
-def velocity_profiles(profiles: pd.DataFrame, path, version: str) -> None:
-    """Mean u1(x2) per beta for each theta (wall mode) or imposed rate (lees_edwards),
-    and var(u2)/var(u1) where the reduction measured it (wall mode)."""
+PROFILE_GROUP = ["shear_mode", "alpha", "beta", "pressure_target_Pa", "theta_index"]
+GROUP_STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)), (0, (8, 3)))
+
+
+def profile_curves(profiles: pd.DataFrame) -> dict:
+    """One curve per run group (shear mode, alpha, beta, pressure) and theta step / rate, its
+    bins in order of bin index (the row order within the curve), never pooled across run
+    groups: bin centres x2/H differ between floe sets, so pooling them on x2/H would interleave
+    two runs. Returns {(mode, alpha, beta, p, step index): the curve's rows}."""
+    p = profiles.assign(bin_index=profiles.groupby(PROFILE_GROUP, sort=False).cumcount())
+    return {key: d.sort_values("bin_index") for key, d in p.groupby(PROFILE_GROUP)}
+
+
+def velocity_profiles(profiles: pd.DataFrame, path, version: str):
+    """Mean u1(x2) per beta (columns), one row of panels per shear mode, and, where measured
+    (wall mode), var(u2)/var(u1): one curve per run group and step, colour by the step
+    (theta for the wall mode, the target I for Lees-Edwards, whose imposed rate differs
+    between floe sets), line style by (alpha, pressure)."""
+    curves = profile_curves(profiles)
     betas = sorted(profiles.beta.unique())
-    key = "theta_deg" if profiles.theta_deg.notna().any() else "gamma_dot_per_s"
-    label = {"theta_deg": r"$\theta$={:g}$^\circ$", "gamma_dot_per_s": r"$\dot\gamma$={:.2g} s$^{{-1}}$"}[key]
+    modes = sorted(profiles.shear_mode.unique(), key=lambda m: m != "wall")
     has_var = "var_u1_m2_s2" in profiles and profiles.var_u1_m2_s2.notna().any()
-    fig, axes = plt.subplots(2 if has_var else 1, len(betas), figsize=(4.2 * len(betas), 7.0 if has_var else 3.8),
-                             squeeze=False)
-    for j, beta in enumerate(betas):
-        d = profiles[profiles.beta == beta]
-        steps = sorted(d[key].unique())
-        colours = plt.cm.plasma(np.linspace(0, 0.9, len(steps)))
-        for c, step in zip(colours, steps):
-            dd = d[d[key] == step].groupby("x2_over_H", as_index=False).mean(numeric_only=True)
-            axes[0, j].plot(dd.u1_m_s, dd.x2_over_H, "-", color=c, label=label.format(step))
-            if has_var:
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    axes[1, j].plot(dd.var_u2_m2_s2 / dd.var_u1_m2_s2, dd.x2_over_H, "-", color=c)
-        axes[0, j].set_title(rf"$\beta$ = {beta:g} m, version {version}")
-        axes[0, j].set_xlabel(r"$\langle u_1 \rangle$ [m s$^{-1}$]")
-        if has_var:
-            axes[1, j].set_xlabel(r"var($u_2$) / var($u_1$)")
-            axes[1, j].set_xscale("log")
-        for ax in axes[:, j]:
+    rows = [(m, "u1") for m in modes] + ([("wall", "var")] if has_var else [])
+    groups = sorted({(a, p) for _, a, _, p, _ in curves})
+    styles = dict(zip(groups, GROUP_STYLES * len(groups)))
+    step_index = {m: sorted(profiles.loc[profiles.shear_mode == m, "theta_index"].unique()) for m in modes}
+    cmaps = {"wall": STEP_CMAP, "lees_edwards": plt.cm.viridis}
+    colour = {(m, s): cmaps[m](0.9 * n / max(len(v) - 1, 1)) for m, v in step_index.items() for n, s in enumerate(v)}
+    theta = profiles.groupby("theta_index").theta_deg.first()
+    fig, axes = plt.subplots(len(rows), len(betas), figsize=(4.2 * len(betas) + 2.2, 3.5 * len(rows)), squeeze=False,
+                             layout="constrained")
+    for (mode, alpha, beta, p, k), d in curves.items():
+        j = betas.index(beta)
+        kw = {"color": colour[(mode, k)], "ls": styles[(alpha, p)], "lw": 1.0,
+              "gid": f"profile|{mode}|{alpha:g}|{beta:g}|{p:g}|{k}"}
+        axes[rows.index((mode, "u1")), j].plot(d.u1_m_s, d.x2_over_H, **kw)
+        if (mode, "var") in rows and d.var_u1_m2_s2.notna().any():
+            with np.errstate(divide="ignore", invalid="ignore"):
+                axes[rows.index((mode, "var")), j].plot(d.var_u2_m2_s2 / d.var_u1_m2_s2, d.x2_over_H, **kw)
+    label = {"wall": lambda n: rf"$\theta$ = {theta[n]:g}$^\circ$", "lees_edwards": lambda n: f"target I no. {n + 1}"}
+    for i, (mode, what) in enumerate(rows):
+        for j, beta in enumerate(betas):
+            ax = axes[i, j]
+            ax.set_title(rf"{MODE_NAMES.get(mode, mode)}, $\beta$ = {beta:g} m, version {version}", fontsize=9)
             ax.set_ylabel(r"$x_2 / H$")
-    axes[0, 0].legend(fontsize=6, ncol=2)
-    _save(fig, path)
+            if what == "var":
+                ax.set_xlabel(r"var($u_2$) / var($u_1$)")
+                ax.set_xscale("log")
+            else:
+                ax.set_xlabel(r"$\langle u_1 \rangle$ [m s$^{-1}$]")
+        if what == "u1":
+            handles = [Line2D([], [], color="k", ls=styles[g], label=rf"$\alpha$ = {g[0]:g}, p = {g[1]:g} Pa")
+                       for g in groups]
+            handles += [Line2D([], [], color=colour[(mode, s)], label=label[mode](s)) for s in step_index[mode]]
+            axes[i, -1].legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.04, 1.0),
+                               borderaxespad=0.0, ncol=2 if len(handles) > 14 else 1)
+    return _save(fig, path)

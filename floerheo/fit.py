@@ -29,8 +29,8 @@ def select_points(df: pd.DataFrame, y: str = "mu", include_unsteady: bool = Fals
 
     Criteria, applied in this order (each count is taken among the rows the earlier ones left):
     ``not usable`` (the reduction's ``usable`` flag, broken down by ``unusable_reason``),
-    ``not steady`` (unless ``include_unsteady``), ``quasi-static`` (unless
-    ``include_quasi_static``), ``I <= 0`` (no place on a log-I law), and
+    ``quasi-static`` (unless ``include_quasi_static``), ``not steady`` (unless
+    ``include_unsteady``), ``I <= 0`` (no place on a log-I law), and
     ``no positive finite {y}_se`` (a zero or missing error bar would get infinite weight)."""
     missing = [c for c in (*SELECTION_COLUMNS, y, f"{y}_se") if c not in df]
     if missing:
@@ -39,8 +39,8 @@ def select_points(df: pd.DataFrame, y: str = "mu", include_unsteady: bool = Fals
     usable = df.usable.astype(bool)
     reasons = df.loc[~usable, "unusable_reason"].fillna("").astype(str).replace("", "no reason given")
     criteria = [("not usable", ~usable),
-                ("not steady", ~df.steady.astype(bool) if not include_unsteady else None),
                 ("quasi-static", df.quasi_static.astype(bool) if not include_quasi_static else None),
+                ("not steady", ~df.steady.astype(bool) if not include_unsteady else None),
                 ("I <= 0", ~(df.inertial_number > 0)),
                 (f"no positive finite {y}_se", ~(np.isfinite(df[f"{y}_se"]) & (df[f"{y}_se"] > 0)
                                                  & np.isfinite(df[y])))]

@@ -1,25 +1,269 @@
-"""Figures: the mu(I) figure overlays both shear modes when a table holds both."""
+"""Figures draw what the table holds: every point in its state and floe set, fits only over
+the I range of the points used and with their status, profiles one curve per run and step.
+Checked by reading back the data of the drawn artists (found by their gid)."""
 
+import matplotlib
 import numpy as np
 import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
 
-from floerheo import figures
+from floerheo import figures, fit, rheologies
+
+FLOE_SETS = [(1.2, 20.0), (1.2, 30.0), (1.8, 20.0), (1.8, 30.0)]
+THETAS = np.arange(0.0, 34.0, 3.0)
+LE_TARGETS = [0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
 
 
-def _table(mode, n=6, seed=0):
+def _rows(mode, alpha, beta, rng):
+    """Rows of one run group in the rheology.csv contract: creep below 21 deg, flowing on a
+    mu(I) law above, the two largest theta not steady (wall); Lees-Edwards at target I."""
+    d_a = 2 * beta * (3 - alpha) * 0.8
+    if mode == "wall":
+        theta = THETAS
+        I = np.where(theta < 21, 1e-5 * (1 + theta), 0.02 * (theta - 18) / 3)
+        extra = {"theta_deg": theta, "inertial_number_target": np.nan}
+    else:
+        I = np.array(LE_TARGETS) * (1 + 0.05 * rng.normal(size=len(LE_TARGETS)))
+        extra = {"theta_deg": np.nan, "inertial_number_target": LE_TARGETS}
+    n = len(I)
+    rate = I / d_a * np.sqrt(6000 / 910)
+    mu = rheologies.mu_of_I(I, 0.28, 0.6, 0.08) + rng.normal(0, 0.01, n)
+    quasi = I < 1e-3
+    steady = ~quasi
+    if mode == "wall":
+        steady[-2:] = False
+        mu[-2:] -= 0.12  # accelerating: tau / (p tan theta) below 1
+    df = pd.DataFrame({
+        "shear_mode": mode, "version": "A", "alpha": alpha, "beta": beta, "pressure_target_Pa": 6000.0,
+        "theta_index": np.arange(n), **extra,
+        "inertial_number": I, "inertial_number_se": 0.03 * I, "mu": mu, "mu_se": np.where(quasi, 0.03, 0.012),
+        "phi": 0.84 - 0.1 * I + rng.normal(0, 0.002, n), "phi_se": 0.002,
+        "shear_rate_per_s": rate, "shear_rate_definition": "layer", "gamma_dot_layer_se": np.where(quasi, 3 * rate, 0.05 * rate),
+        "gamma_dot_per_s": rate / 1.3, "gamma_dot_se": 0.05 * rate,
+        "inertial_length_m": d_a, "inertial_length_definition": "truncated",
+        "tau_c_Pa": mu * 6000, "tau_c_se": 6000 * np.where(quasi, 0.03, 0.012), "p_c_Pa": 6000.0,
+        "v_fluct_rms_m_s": np.nan if mode == "lees_edwards" else 3 * rate * d_a,
+        "quasi_static": quasi, "steady": steady, "usable": True, "unusable_reason": "",
+    })
+    return df
+
+
+def _table(modes=("wall",), seed=0, unusable=True):
     rng = np.random.default_rng(seed)
-    I = np.logspace(-2, -0.5, n)
-    return pd.DataFrame({"shear_mode": mode, "beta": 20.0, "inertial_number": I, "mu": 0.3 + 0.2 * I,
-                         "mu_se": 0.01, "quasi_static": False, "gamma_dot_per_s": I * 0.05, "d_a_m": 48.0,
-                         "v_fluct_rms_m_s": 0.1 + rng.random(n) * 0.01, "phi": 0.84 - 0.1 * I, "phi_se": 0.002})
+    df = pd.concat([_rows(m, a, b, rng) for m in modes for a, b in FLOE_SETS], ignore_index=True)
+    if unusable:  # one row whose pressure was not held, with a wild mu
+        k = df.index[(df.shear_mode == modes[0]) & ~df.quasi_static][2]
+        df.loc[k, ["usable", "unusable_reason", "mu"]] = [False, "pressure not held", -0.46]
+    return df
 
 
-def test_mu_of_I_overlays_modes(tmp_path):
-    df = pd.concat([_table("wall"), _table("lees_edwards", seed=1)], ignore_index=True)
-    out = tmp_path / "mu_I.png"
-    figures.mu_of_I(df, {"status": "not fitted"}, out, "A")
-    assert out.stat().st_size > 10_000
-    fig, ax = figures.plt.subplots()
-    figures._markers(ax, df, "inertial_number", "mu", yerr="mu_se")
-    labels = [t.get_text() for t in ax.legend().get_texts()]
-    assert "beta = 20, wall" in labels and "beta = 20, lees_edwards" in labels
+def _profiles(modes=("wall",), n_bins=10):
+    """Binned profiles whose bin centres x2/H differ slightly between floe sets (as they do):
+    wall mode a shear band over a frozen bottom, Lees-Edwards a straight line."""
+    out = []
+    for mode in modes:
+        for s, (a, b) in enumerate(FLOE_SETS):
+            x2 = (np.arange(n_bins) + 0.5) / n_bins * (1 + 0.01 * s)
+            for k in range(3):
+                v = (k + 1) * 0.1 * (1 + 0.3 * s)
+                u = v * np.clip((x2 - 0.1) / 0.8, 0, 1) ** (1 + 0.5 * k) if mode == "wall" else v * (x2 - 0.5)
+                out.append(pd.DataFrame({
+                    "shear_mode": mode, "alpha": a, "beta": b, "pressure_target_Pa": 6000.0, "version": "A",
+                    "theta_index": k, "theta_deg": 3.0 * k if mode == "wall" else np.nan,
+                    "gamma_dot_per_s": np.nan if mode == "wall" else 1e-3 * (k + 1) * (1 + s),
+                    "x2_over_H": x2, "u1_m_s": u,
+                    "var_u1_m2_s2": 1e-4 * (1 + 4 * x2) if mode == "wall" else np.nan,
+                    "var_u2_m2_s2": 5e-5 * (1 + x2 * (k + 1)) if mode == "wall" else np.nan}))
+    return pd.concat(out, ignore_index=True)
+
+
+def _artists(fig, prefix):
+    """{gid: artist} of every line and collection whose gid starts with ``prefix``."""
+    out = {}
+    for ax in fig.axes:
+        for a in list(ax.lines) + list(ax.collections):
+            if (a.get_gid() or "").startswith(prefix):
+                out.setdefault(a.get_gid(), []).append(a)
+    return out
+
+
+def _xy(artist):
+    if isinstance(artist, matplotlib.lines.Line2D):
+        return np.asarray(artist.get_xdata(), float), np.asarray(artist.get_ydata(), float)
+    off = np.asarray(artist.get_offsets(), float)
+    return off[:, 0], off[:, 1]
+
+
+def _fits(df):
+    return fit.fit_mu_of_I(df), fit.fit_phi_of_I(df)
+
+
+def test_mu_of_I_draws_every_row_in_its_state_and_floe_set(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    mu_fit, _ = _fits(df)
+    fig = figures.mu_of_I(df, mu_fit, tmp_path / "mu_I.png", "A")
+    state = figures.point_state(df)
+    points = _artists(fig, "points|")
+    drawn = 0
+    for gid, (line,) in points.items():
+        _, st, mode, a, b = gid.split("|")
+        rows = df[(state == st) & (df.shear_mode == mode) & (df.alpha == float(a)) & (df.beta == float(b))]
+        x, y = _xy(line)
+        assert_allclose(np.sort(x), np.sort(rows.inertial_number))
+        assert_allclose(y[np.argsort(x)], rows.mu.to_numpy()[np.argsort(rows.inertial_number.to_numpy())])
+        # State and mode in the marker: hollow creep, crosses not steady, grey not usable.
+        marker = line.get_marker()
+        if st == "unsteady":
+            assert marker == figures.UNSTEADY_MARKERS[mode]
+        else:
+            assert marker == figures.MODE_MARKERS[mode]
+        assert (str(line.get_markerfacecolor()) == "none") == (st == "quasi_static")
+        if st == "unusable":
+            assert matplotlib.colors.same_color(line.get_markeredgecolor(), figures.UNUSABLE_GREY)
+        drawn += len(x)
+    assert drawn == len(df)
+    # Floe sets of different alpha never share a colour.
+    steady = {gid: lines[0].get_markerfacecolor() for gid, lines in points.items() if "|steady|wall|" in gid}
+    assert len({tuple(c) for c in steady.values()}) == len(FLOE_SETS)
+    labels = [" ".join(t.get_text().split()) for t in fig.axes[0].get_legend().get_texts()]
+    assert "wall-driven" in labels and "Lees-Edwards" in labels
+    assert any("not usable: pressure not held (1); 1 outside the axes" in t for t in labels)
+    assert any(t.startswith("not steady (8)") for t in labels) and "quasi-static (creep) (28)" in labels
+
+
+def test_mu_of_I_fit_curve_and_band_only_over_the_points_used(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    mu_fit, _ = _fits(df)
+    assert mu_fit["status"] == "ok", mu_fit["status"]
+    fig = figures.mu_of_I(df, mu_fit, tmp_path / "mu_I.png", "A")
+    used, _ = fit.select_points(df)
+    (curve,) = _artists(fig, "fit|")[next(iter(_artists(fig, "fit|")))]
+    x, y = _xy(curve)
+    assert_allclose([x.min(), x.max()], [used.inertial_number.min(), used.inertial_number.max()], rtol=1e-9)
+    assert_allclose(y, rheologies.mu_of_I(x, mu_fit["mu_0"], mu_fit["mu_inf"], mu_fit["I_0"]))
+    assert curve.get_linestyle() == "-"
+    (band,) = next(iter(_artists(fig, "band|").values()))
+    verts = np.concatenate([p.vertices for p in band.get_paths()])
+    assert verts[:, 0].min() >= x.min() * (1 - 1e-9) and verts[:, 0].max() <= x.max() * (1 + 1e-9)
+    lo, hi = fit.confidence_band(rheologies.mu_of_I, mu_fit, x)
+    assert verts[:, 1].min() == pytest.approx(lo.min()) and verts[:, 1].max() == pytest.approx(hi.max())
+    # The status is printed; the unusable row with mu = -0.46 does not set the y limits.
+    (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
+    assert status.get_text().startswith("fit: ok [") and f"{mu_fit['n_points']} points" in status.get_text()
+    usable = df[df.usable]
+    ylo, yhi = fig.axes[0].get_ylim()
+    assert ylo <= 0.0 and -0.2 < ylo and (usable.mu + usable.mu_se).max() <= yhi < 1.0
+
+
+def test_mu_of_I_unconstrained_fit_is_dashed_without_band_and_says_why(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    used = fit.select_points(df)[0]
+    narrow = df.drop(used.index[used.inertial_number > 0.015])  # too narrow in I for three parameters
+    mu_fit = fit.fit_mu_of_I(narrow)
+    assert mu_fit["status"].startswith("not constrained")
+    fig = figures.mu_of_I(narrow, mu_fit, tmp_path / "mu_I.png", "B")
+    assert not _artists(fig, "band|")
+    (curve,) = next(iter(_artists(fig, "fit|").values()))
+    assert curve.get_linestyle() == "--"
+    x, _ = _xy(curve)
+    assert_allclose([x.min(), x.max()], mu_fit["I_range_used"], rtol=1e-9)
+    (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
+    assert "not constrained" in status.get_text()
+    # Nothing drawn at all when the fit has no parameters.
+    fig = figures.mu_of_I(df, {"status": "not fitted: 0 usable points for 3 parameters", "n_points": 0},
+                          tmp_path / "mu_I2.png", "B")
+    assert not _artists(fig, "fit|") and not _artists(fig, "band|")
+
+
+def test_phi_of_I_draws_both_fits_over_the_points_used(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    _, phi_fit = _fits(df)
+    fig = figures.phi_of_I(df, phi_fit, tmp_path / "phi_I.png", "A")
+    curves = _artists(fig, "fit|")
+    assert len(curves) == 2
+    used, _ = fit.select_points(df, "phi")
+    for (line,) in curves.values():
+        x, _ = _xy(line)
+        assert_allclose([x.min(), x.max()], [used.inertial_number.min(), used.inertial_number.max()], rtol=1e-9)
+    (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
+    assert status.get_text().count("points") == 2
+
+
+def test_tau_vs_gamma_dot_log_axes_creep_without_error_bars(tmp_path):
+    df = _table()
+    df.loc[df.index[1], "shear_rate_per_s"] = -1e-6  # a creeping step running backwards
+    fig = figures.tau_vs_gamma_dot(df, tmp_path / "tau.png", "A")
+    ax = fig.axes[0]
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    state = figures.point_state(df)
+    shown = (df.shear_rate_per_s > 0) & (df.tau_c_Pa > 0)
+    n = 0
+    for gid, (line,) in _artists(fig, "points|").items():
+        _, st, mode, a, b = gid.split("|")
+        rows = df[shown & (state == st) & (df.alpha == float(a)) & (df.beta == float(b))]
+        x, y = _xy(line)
+        assert_allclose(np.sort(x), np.sort(rows.shear_rate_per_s))
+        assert_allclose(np.sort(y), np.sort(rows.tau_c_Pa))
+        n += len(x)
+    assert n == shown.sum()
+    # Error bars only on flowing points: the bar segments' count equals the flowing usable rows (x and y bars).
+    bars = sum(len(c.get_segments()) for c in ax.collections)
+    flowing = (shown & state.isin(["steady", "unsteady"])).sum()
+    assert bars == 2 * flowing
+    assert any(t.get_gid() == "not_shown" and t.get_text().startswith("1 rows") for t in ax.texts)
+    # The x axis spans the flowing branch without creep error bars stretching it below zero.
+    assert ax.get_xlim()[0] > 0
+
+
+def test_gamma_dot_vs_fsd_marks_quasi_static_points_and_beta(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    fig = figures.gamma_dot_vs_fsd(df, tmp_path / "fsd.png", "A")
+    wall = df[df.shear_mode == "wall"]
+    state = figures.point_state(wall)
+    ax = fig.axes[0]
+    seen = 0
+    markers = {}
+    for coll in ax.collections:
+        gid = coll.get_gid() or ""
+        if not gid.startswith("points|"):
+            continue
+        _, st, beta = gid.split("|")
+        rows = wall[(state == st) & (wall.beta == float(beta))]
+        x, y = _xy(coll)
+        assert_allclose(np.sort(x), np.sort(rows.inertial_length_m))
+        assert_allclose(np.sort(y), np.sort(rows.shear_rate_per_s))
+        face = coll.get_facecolors()
+        assert (len(face) == 0) == (st == "quasi_static")  # hollow creep
+        markers.setdefault(beta, set()).add(coll.get_paths()[0].vertices.tobytes())
+        seen += len(x)
+    assert seen == len(wall)  # Lees-Edwards rows (imposed rate) not drawn
+    assert len(markers) == 2 and markers["20"].isdisjoint(markers["30"])  # one marker shape per beta
+    labels = [t.get_text() for t in fig.axes[1].get_legend().get_texts()]
+    assert r"$\beta$ = 20 m" in labels and "quasi-static (hollow)" in labels
+
+
+def test_velocity_profiles_one_curve_per_run_and_step_in_bin_order(tmp_path):
+    """Bin centres differ between floe sets: each drawn curve is one run group's profile in
+    bin order (x2/H increasing, no zig-zag between runs), never a mean pooled across sets."""
+    prof = _profiles(modes=("wall", "lees_edwards"))
+    fig = figures.velocity_profiles(prof, tmp_path / "profiles.png", "A")
+    curves = _artists(fig, "profile|")
+    assert len(curves) == 2 * len(FLOE_SETS) * 3
+    for gid, lines in curves.items():
+        _, mode, a, b, p, k = gid.split("|")
+        rows = prof[(prof.shear_mode == mode) & (prof.alpha == float(a)) & (prof.beta == float(b))
+                    & (prof.theta_index == int(k))]
+        x, y = _xy(lines[0])
+        assert_allclose(y, rows.x2_over_H)
+        assert_allclose(x, rows.u1_m_s)
+        assert np.all(np.diff(y) > 0)
+        if mode == "wall":  # var(u2)/var(u1) panel
+            assert len(lines) == 2
+            assert_allclose(_xy(lines[1])[0], rows.var_u2_m2_s2 / rows.var_u1_m2_s2)
+        else:
+            assert len(lines) == 1
+    # Sets of different alpha but equal beta share a panel, told apart by line style.
+    styles = {gid.split("|")[2]: lines[0].get_linestyle() for gid, lines in curves.items()
+              if gid.startswith("profile|wall|") and "|20|" in gid}
+    assert len(set(styles.values())) == 2

@@ -103,8 +103,9 @@ def test_selection_counts_every_criterion_and_excludes_unsteady_rows_by_default(
     df = pd.concat([good, bad], ignore_index=True)
     kept, sel = fit.select_points(df)
     assert len(kept) == 30 and kept.index.equals(good.index)
-    assert sel["removed"] == {"not usable": 4, "not steady": 6, "quasi-static": 2, "I <= 0": 0,
+    assert sel["removed"] == {"not usable": 4, "quasi-static": 4, "not steady": 4, "I <= 0": 0,
                               "no positive finite mu_se": 1}
+    assert list(sel["removed"]) == ["not usable", "quasi-static", "not steady", "I <= 0", "no positive finite mu_se"]
     assert sel["unusable_reasons"] == {"pressure not held": 3, "phi outside (0, 1)": 1}
     kept, sel = fit.select_points(df, include_unsteady=True)
     assert len(kept) == 34 and "not steady" not in sel["removed"] and sel["removed"]["quasi-static"] == 4
