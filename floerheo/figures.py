@@ -291,7 +291,7 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
     axes[1].legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.3, 1.0), borderaxespad=0.0)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=STEP_CMAP), ax=axes, label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$", pad=0.02)
     fig.suptitle(f"shear rate against floe size distribution, version {version}"
-                 + ("" if by_theta or len(wall) == len(df) else " (Lees-Edwards rows: imposed rate, not shown)"))
+                 + (" (Lees-Edwards rows: imposed rate, not shown)" if 0 < len(wall) < len(df) else ""))
     return _save(fig, path)
 
 

@@ -267,3 +267,11 @@ def test_velocity_profiles_one_curve_per_run_and_step_in_bin_order(tmp_path):
     styles = {gid.split("|")[2]: lines[0].get_linestyle() for gid, lines in curves.items()
               if gid.startswith("profile|wall|") and "|20|" in gid}
     assert len(set(styles.values())) == 2
+
+
+def test_gamma_dot_vs_fsd_of_a_lees_edwards_table_colours_by_target_I(tmp_path):
+    le = _table(modes=("lees_edwards",), unusable=False)
+    fig = figures.gamma_dot_vs_fsd(le, tmp_path / "fsd.png", "A")
+    drawn = [c for c in fig.axes[0].collections if (c.get_gid() or "").startswith("points|")]
+    assert sum(len(c.get_offsets()) for c in drawn) == len(le)
+    assert fig.axes[-1].get_ylabel() == r"$\log_{10} I_{target}$" and "not shown" not in fig._suptitle.get_text()
