@@ -238,7 +238,8 @@ def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str):
         ax.set_ylabel(r"$\tau^c$ [Pa]")
         ax.set_title(f"version {version}, p = {p:g} Pa", fontsize=10)
         if len(d) > len(shown):
-            ax.text(0.02, 0.98, f"{len(d) - len(shown)} rows with rate or $\\tau^c$ <= 0 not shown",
+            n = len(d) - len(shown)
+            ax.text(0.02, 0.98, f"{n} row{'s' if n > 1 else ''} with rate or $\\tau^c$ <= 0 not shown",
                     transform=ax.transAxes, va="top", fontsize=7, gid="not_shown")
     _legend(axes[0, -1], df, _floe_set_colours(df))
     return _save(fig, path)
@@ -278,7 +279,8 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
                 ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker=marker, s=26, linewidths=1.0,
                            facecolors="none" if st == "quasi_static" else c, edgecolors=c, gid=f"points|{st}|{beta:g}")
                 if st == "unsteady":
-                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker="x", s=14, c="k", linewidths=0.7)
+                    # Larger than the marker, so that it shows on dark fills too.
+                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker="x", s=70, c="k", linewidths=0.9)
         ax.set_xlabel(label)
         ax.set_yscale("symlog", linthresh=1e-5)
     axes[0].set_ylabel(rf"shear rate $\dot\gamma$ ({_rate_definition(d)}) [s$^{{-1}}$]")

@@ -211,7 +211,7 @@ def test_tau_vs_gamma_dot_log_axes_creep_without_error_bars(tmp_path):
     bars = sum(len(c.get_segments()) for c in ax.collections)
     flowing = (shown & state.isin(["steady", "unsteady"])).sum()
     assert bars == 2 * flowing
-    assert any(t.get_gid() == "not_shown" and t.get_text().startswith("1 rows") for t in ax.texts)
+    assert any(t.get_gid() == "not_shown" and t.get_text().startswith("1 row with") for t in ax.texts)
     # The x axis spans the flowing branch without creep error bars stretching it below zero.
     assert ax.get_xlim()[0] > 0
 
