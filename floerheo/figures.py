@@ -198,7 +198,8 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
 def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str):
     fig, ax, d, colours = _against_I(df, "phi")
     extra, lines = [], []
-    for key, model, style in (("linear", rheologies.phi_linear, ("-", "--")), ("tanh", rheologies.phi_tanh, ("-.", ":"))):
+    for key, model, style in (("linear", rheologies.phi_linear, ("-", "--")),
+                              ("tanh", rheologies.phi_tanh, ("-.", ":"))):
         res = fits.get(key, {})
         h = _draw_fit(ax, model, res, style, res.get("model", key))
         extra += [h] if h is not None else []
@@ -275,7 +276,8 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
                 rows = ((d.beta == beta) & (state == st)).to_numpy()
                 if not rows.any():
                     continue
-                c = np.tile(matplotlib.colors.to_rgba(UNUSABLE_GREY), (rows.sum(), 1)) if st == "unusable" else colours[rows]
+                c = (np.tile(matplotlib.colors.to_rgba(UNUSABLE_GREY), (rows.sum(), 1)) if st == "unusable"
+                     else colours[rows])
                 ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker=marker, s=26, linewidths=1.0,
                            facecolors="none" if st == "quasi_static" else c, edgecolors=c, gid=f"points|{st}|{beta:g}")
                 if st == "unsteady":
@@ -291,7 +293,8 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
                 Line2D([], [], ls="", marker="x", color="k", label="not steady"),
                 Line2D([], [], ls="", marker="o", color=UNUSABLE_GREY, label="not usable")]
     axes[1].legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.3, 1.0), borderaxespad=0.0)
-    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=STEP_CMAP), ax=axes, label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$", pad=0.02)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=STEP_CMAP), ax=axes, pad=0.02,
+                 label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$")
     fig.suptitle(f"shear rate against floe size distribution, version {version}"
                  + (" (Lees-Edwards rows: imposed rate, not shown)" if 0 < len(wall) < len(df) else ""))
     return _save(fig, path)

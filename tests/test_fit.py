@@ -136,7 +136,8 @@ def test_falling_friction_with_a_huge_error_is_not_ok():
     """A narrow I range where mu falls with I (version B's demo: mu_0 = 0.59 +- 5.9 > mu_inf
     = 0.33 was called ok): the status names mu_0 > mu_inf and the unconstrained errors."""
     I = np.logspace(-1.3, -0.8, 12)
-    df = _synthetic(np.random.default_rng(2), I=I).assign(mu=0.45 - 0.3 * I + np.random.default_rng(3).normal(0, 0.01, 12))
+    falling = 0.45 - 0.3 * I + np.random.default_rng(3).normal(0, 0.01, 12)
+    df = _synthetic(np.random.default_rng(2), I=I).assign(mu=falling)
     res = fit.fit_mu_of_I(df)
     assert res["status"].startswith("not constrained")
     assert "not below mu_inf" in res["status"]
