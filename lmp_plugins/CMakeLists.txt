@@ -32,8 +32,17 @@ endforeach()
 file(CREATE_LINK "${LAMMPS_WHEEL_DIR}/cmake/LAMMPS" "${_shim}/lib/cmake/LAMMPS" SYMBOLIC)
 find_package(LAMMPS REQUIRED PATHS "${_shim}/lib/cmake/LAMMPS" NO_DEFAULT_PATH)
 
-# LAMMPS warns when a plugin was built for another version string.
-set(FLOERHEO_LAMMPS_VERSION "22 Jul 2025" CACHE STRING "LAMMPS version string the plugins are built for")
+# LAMMPS warns when a plugin was built for another version string: take it from the
+# wheel's package version (YYYY.M.D.update -> "D Mon YYYY", the form LAMMPS prints).
+string(REPLACE "." ";" _v "${LAMMPS_VERSION}")
+list(GET _v 0 _year)
+list(GET _v 1 _month)
+list(GET _v 2 _day)
+set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+math(EXPR _month_index "${_month} - 1")
+list(GET _months ${_month_index} _month_name)
+set(FLOERHEO_LAMMPS_VERSION "${_day} ${_month_name} ${_year}")
+message(STATUS "floerheo plugins built for LAMMPS ${FLOERHEO_LAMMPS_VERSION} (wheel ${LAMMPS_VERSION})")
 
 add_library(floerheoplugin MODULE floerheo_plugin.cpp fix_floe_drag.cpp)
 target_link_libraries(floerheoplugin PRIVATE LAMMPS::lammps)

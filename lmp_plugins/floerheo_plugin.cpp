@@ -2,7 +2,7 @@
 
    The LAMMPS wheel does not ship lammpsplugin.h, so the registration struct
    is declared here with the layout documented in the LAMMPS manual
-   ("Writing plugins"). */
+   ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
 #include "fix_floe_drag.h"
 
