@@ -8,7 +8,17 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import config, contact, fsd
+from . import config, contact, preflight
+
+
+def _steps_line(cfg: dict, n_groups: int) -> str:
+    """What one shear run steps through: theta (wall) or target inertial numbers (Lees-Edwards)."""
+    if cfg["shear_mode"] == "lees_edwards":
+        targets = sorted(cfg["lees_edwards"]["inertial_numbers"])
+        return (f"{n_groups} run groups x {len(targets)} target inertial numbers "
+                f"(I = {', '.join(f'{i:g}' for i in targets)}; Lees-Edwards, imposed rates)")
+    thetas = config.theta_steps_deg(cfg)
+    return f"{n_groups} run groups x {len(thetas)} theta steps ({thetas[0]:g} to {thetas[-1]:g} deg)"
 
 
 def _validate(args) -> int:
@@ -18,16 +28,25 @@ def _validate(args) -> int:
         print(exc, file=sys.stderr)
         return 2
     groups = config.run_groups(cfg)
-    thetas = config.theta_steps_deg(cfg)
-    print(f"{args.config}: valid; {len(groups)} run groups x {len(thetas)} theta steps "
-          f"({thetas[0]:g} to {thetas[-1]:g} deg); results in results/{cfg['name']}/")
-    r_min = (cfg["fsd"]["d_min_m"] if cfg["fsd"]["kind"] == "tapered_power_law"
-             else fsd.UniformDiameter(cfg["fsd"]["uniform_d0_m"]).r_min_m * 2) / 2
+    est = preflight.assess(cfg)
+    print(f"{args.config}: valid; {_steps_line(cfg, len(groups))}; results in results/{cfg['name']}/")
+    sets = est.floe_sets
+    print(f"{len(sets)} floe sets: {min(s.n_floes for s in sets)} to {max(s.n_floes for s in sets)} floes, "
+          f"{min(s.floes_across_layer for s in sets):.1f} to {max(s.floes_across_layer for s in sets):.1f} floes of "
+          f"d_a across the sheared layer")
+    r_min = min(s.r_min_m for s in sets)
     for p in cfg["sweep"]["pressure_Pa"]:
         dt = contact.time_step_s(cfg, r_min, p)
         print(f"p = {p:g} Pa: k_n = {contact.normal_stiffness_N_m(cfg, p):.4g} N/m "
               f"(stiffness number {contact.stiffness_number(cfg, p):.3g}), dt = {cfg['numerics']['dt_safety']} t_c "
-              f"= {dt:.4g} s for the smallest floes (r = {r_min:g} m)")
+              f"= {dt:.4g} s for the smallest floes (r = {r_min:.4g} m)")
+    longest = max(est.runs, key=lambda r: r.shear_steps)
+    frames = (f"; floe and contact frames up to ~{max(r.output_bytes for r in est.runs) / 1e9:.3g} GB a run"
+              if cfg["shear_mode"] == "wall" else "")
+    print(f"longest shear run: ~{longest.shear_steps:.3g} time steps ({longest.floe_set.label}, "
+          f"p = {longest.pressure_Pa:g} Pa){frames}")
+    for note in est.notes:
+        print(f"warning: {note}: its rows will be flagged unusable")
     return 0
 
 

@@ -1,8 +1,11 @@
 """Load and validate a workflow configuration; enumerate its run groups.
 
-Every field is checked against ``schemas/config.schema.json`` (defaults are
-filled in from the schema) and a few cross-field rules, before any floe is
-generated. Errors name the field, the value and the allowed range.
+Every field is checked before any floe is generated, in this order: YAML syntax and
+duplicate keys (:func:`read_yaml`), non-finite numbers anywhere, the JSON schema
+``schemas/config.schema.json`` (defaults are filled in from it), repeated sweep values,
+cross-field rules, the contact limits (``contact.preflight_problems``) and the
+pre-flight estimates from the floe sets themselves (``preflight.assess``). Errors name
+the field, the value and the allowed range or what to change.
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,7 +21,7 @@ import jsonschema
 import numpy as np
 import yaml
 
-from . import contact, fidelity
+from . import contact, fidelity, preflight
 
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "config.schema.json"
 
@@ -28,6 +32,64 @@ class ConfigError(ValueError):
 
 def load_schema() -> dict:
     return json.loads(SCHEMA_PATH.read_text())
+
+
+# JSON Schema counts 40.0 as an integer; a float reaching the decks or a seed is refused instead.
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine(
+        "integer", lambda _, value: isinstance(value, int) and not isinstance(value, bool)))
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping (safe_load keeps the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                first = seen.setdefault(key, key_node)
+            except TypeError:  # an unhashable key: the base class reports it
+                break
+            if first is not key_node:
+                raise ConfigError(f"key {key!r} given twice in one mapping (lines {first.start_mark.line + 1} and "
+                                  f"{key_node.start_mark.line + 1} of {key_node.start_mark.name}): remove one")
+        return super().construct_mapping(node, deep)
+
+
+def parse_yaml(stream):
+    """The YAML document in a string or open file (ConfigError for a YAML error or a repeated key)."""
+    try:
+        return yaml.load(stream, Loader=_UniqueKeyLoader)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"not valid YAML:\n{exc}") from None
+
+
+def read_yaml(path: str | Path):
+    """The YAML document in ``path``, or ConfigError for a missing file, a folder, a YAML error
+    or a key given twice."""
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"{path}: no such configuration file")
+    if not path.is_file():
+        raise ConfigError(f"{path}: not a file (give a YAML configuration file)")
+    try:
+        with open(path) as fh:
+            return parse_yaml(fh)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: cannot be read ({exc})") from None
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def check_configfiles(paths) -> None:
+    """Read each config file as :func:`load` does (YAML errors, duplicate keys, a file that is
+    not a mapping): a workflow engine merging the files itself would let such files through."""
+    for path in paths:
+        raw = read_yaml(path)
+        if not isinstance(raw, dict) or not raw:
+            raise ConfigError(f"{path}: a configuration must be a non-empty mapping of keys, got {raw!r}")
 
 
 def _field_name(path) -> str:
@@ -59,8 +121,42 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if error.validator == "required":
         return f"{field}: {error.message}"
     if error.validator in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "enum"):
-        return f"{field} = {error.instance!r} is outside the allowed range {_allowed(error.schema)}"
+        why = f" ({error.schema['limit']})" if "limit" in error.schema else ""
+        return f"{field} = {error.instance!r} is outside the allowed range {_allowed(error.schema)}{why}"
+    if error.validator == "pattern":
+        return f"{field} = {error.instance!r}: {error.schema.get('description', error.message)}"
+    if error.validator == "type" and error.validator_value == "integer" and isinstance(error.instance, float):
+        return f"{field} = {error.instance!r} must be a whole number (written without a decimal point)"
     return f"{field} = {error.instance!r}: {error.message}"
+
+
+def _non_finite(node, path=()) -> list[str]:
+    """NaN and +-inf anywhere (JSON Schema range checks are false for NaN, so they pass)."""
+    if isinstance(node, float) and not math.isfinite(node):
+        return [f"{_field_name(path)} = {node!r}: numbers must be finite"]
+    if isinstance(node, dict):
+        return [msg for key, value in node.items() for msg in _non_finite(value, (*path, key))]
+    if isinstance(node, list):
+        return [msg for k, value in enumerate(node) for msg in _non_finite(value, (*path, k))]
+    return []
+
+
+# Lists whose values each make a run group, a folder (named with :g) or a row.
+_UNIQUE_LISTS = [("sweep", "alpha"), ("sweep", "beta_m"), ("sweep", "pressure_Pa"), ("sweep", "version"),
+                 ("lees_edwards", "inertial_numbers")]
+
+
+def _repeated_values(cfg: dict) -> list[str]:
+    problems = []
+    for section, key in _UNIQUE_LISTS:
+        values = cfg[section][key]
+        names = [f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in values]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            problems.append(f"{section}.{key} = {values!r} repeats {', '.join(repeated)}: every value makes its own "
+                            f"runs and rows, so a repeat duplicates rows (fake precision); give each value once "
+                            f"(values equal to 6 significant digits share a results folder)")
+    return problems
 
 
 def _fill_defaults(instance: dict, schema: dict) -> None:
@@ -84,31 +180,35 @@ def _cross_checks(cfg: dict) -> list[str]:
         problems.append("shear.frozen_fraction + shear.top_fraction must be < 0.8 so a sheared region remains")
     if fsd["d_max_m"] is not None and fsd["d_max_m"] <= fsd["d_min_m"]:
         problems.append(f"fsd.d_max_m = {fsd['d_max_m']} must be > fsd.d_min_m = {fsd['d_min_m']}")
-    if fsd["kind"] == "tapered_power_law" and np.pi * (fsd["d_min_m"] / 2) ** 2 * 20 > fsd["total_area_m2"]:
-        problems.append(f"fsd.total_area_m2 = {fsd['total_area_m2']} holds fewer than 20 floes of d_min_m")
+    if "B" in cfg["sweep"]["version"] and cfg["ocean"]["drag_coefficient"] == 0:
+        problems.append("ocean.drag_coefficient = 0 makes version B a copy of version A (duplicate rows): "
+                        "give a drag coefficient above 0 or drop B from sweep.version")
     return problems
 
 
 def validate(raw: dict) -> dict:
     """Return a validated copy of ``raw`` with defaults filled in, or raise ConfigError."""
     if not isinstance(raw, dict):
-        raise ConfigError(f"configuration must be a mapping, got {type(raw).__name__}")
+        raise ConfigError(f"configuration must be a mapping of keys, got {type(raw).__name__} {raw!r}")
     schema = load_schema()
     cfg = fidelity.apply(raw)
     _fill_defaults(cfg, schema)
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
-    problems = [_describe(e) for e in errors]
+    errors = sorted(_Validator(schema).iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
+    problems = _non_finite(raw) + [_describe(e) for e in errors]
     if not problems:
-        problems = _cross_checks(cfg) + contact.preflight_problems(cfg)
+        problems = _repeated_values(cfg) + _cross_checks(cfg)
+    if not problems:
+        problems = contact.preflight_problems(cfg)
+    if not problems:
+        problems = preflight.assess(cfg).problems
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     return cfg
 
 
 def load(path: str | Path) -> dict:
-    with open(path) as fh:
-        return validate(yaml.safe_load(fh))
+    """The validated configuration of a YAML file (ConfigError for any problem, the file's included)."""
+    return validate(read_yaml(path))
 
 
 def theta_steps_deg(cfg: dict) -> np.ndarray:

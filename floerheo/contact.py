@@ -78,6 +78,7 @@ def material_variables(cfg: dict, pressure_Pa: float | None = None) -> dict:
         "x_gamma_t": fl["tangential_damping_ratio"],
         "stiffness_scale": stiffness_scale(cfg, pressure_Pa),
         "dt_safety": nm["dt_safety"],
+        "dt_safety_max": DT_SAFETY_MAX,  # the deck's own refusal (inputs/include/timestep.lmp)
     }
 
 
@@ -93,12 +94,21 @@ def neighbor_variables(cfg: dict, radii_m) -> dict:
     return out
 
 
-# Pre-flight limits (README, "Numerical stability"). dt beyond 0.2 t_c is refused:
-# a binary collision then loses or gains energy by tens of per cent, and dense
-# sheared packs blew up at 0.5 t_c (bench/stability). A stiffness number
-# k_n / (p h) below 100 means overlaps above ~1 % of a diameter.
+# Pre-flight limits (README, "Numerical stability"), the one place they are set: the
+# schema's bounds equal them (tests/test_config.py) and the decks receive DT_SAFETY_MAX
+# as -var dt_safety_max. dt beyond 0.2 t_c is refused: a binary collision then loses or
+# gains energy by tens of per cent, and dense sheared packs blew up at 0.5 t_c
+# (bench/stability). A stiffness number k_n / (p h) below 100 means overlaps above
+# ~1 % of a diameter.
 DT_SAFETY_MAX = 0.2
 STIFFNESS_NUMBER_MIN = 100.0
+# Neighbour skin [d_min]: floes move far less than d_min between list rebuilds, so a
+# larger skin only adds neighbours (at 1000 d_min every floe neighbours every other
+# and the lists overflow).
+SKIN_D_MIN_MAX = 2.0
+# Version B drag relaxes a floe's velocity at the rate rho_w C_dw |u| / (rho h): it must
+# take at least 10 time steps (explicit integration of a stiff drag oscillates).
+DRAG_RATE_DT_MAX = 0.1
 
 
 def stiffness_number(cfg: dict, pressure_Pa: float) -> float:
@@ -106,18 +116,34 @@ def stiffness_number(cfg: dict, pressure_Pa: float) -> float:
     return normal_stiffness_N_m(cfg, pressure_Pa) / (pressure_Pa * cfg["floe"]["thickness_m"])
 
 
+def _stiffness_advice(cfg: dict, pressure_Pa: float) -> str:
+    """How to reach STIFFNESS_NUMBER_MIN at ``pressure_Pa``, naming only values the schema allows."""
+    E = cfg["floe"]["youngs_modulus_Pa"]
+    scale_needed = STIFFNESS_NUMBER_MIN * pressure_Pa / E
+    if scale_needed > 1.0:  # even the faithful k_n = E h is too soft
+        return (f"even the faithful k_n = E h gives only E/p = {E / pressure_Pa:.3g}: lower sweep.pressure_Pa "
+                f"to at most {E / STIFFNESS_NUMBER_MIN:.4g} Pa or raise floe.youngs_modulus_Pa to at least "
+                f"{scale_needed * E:.4g} Pa")
+    return (f"raise numerics.stiffness_scale (now {stiffness_scale(cfg, pressure_Pa):g}) to at least "
+            f"{scale_needed:.3g}, or set numerics.stiffness_number (at least {STIFFNESS_NUMBER_MIN:g})")
+
+
+def drag_rate_per_s(cfg: dict, pressure_Pa: float) -> float:
+    """rho_w C_dw |u| / (rho h) [1/s] at the relative speed |u_ocean| + sqrt(p / rho) (the
+    inertial speed scale of the cell)."""
+    fl, oc = cfg["floe"], cfg["ocean"]
+    speed = float(np.hypot(*oc["velocity_m_s"])) + np.sqrt(pressure_Pa / fl["density_kg_m3"])
+    return oc["density_kg_m3"] * oc["drag_coefficient"] * speed / (fl["density_kg_m3"] * fl["thickness_m"])
+
+
 def preflight_problems(cfg: dict) -> list[str]:
-    """Numerical settings that must not run, each with the limit it breaks."""
+    """Numerical settings that must not run, each with the limit it breaks.
+    (dt_safety and skin_d_min are bounded by the schema, from the constants above.)"""
     problems = []
-    s = cfg["numerics"]["dt_safety"]
-    if s > DT_SAFETY_MAX:
-        problems.append(f"numerics.dt_safety = {s} exceeds the stability limit {DT_SAFETY_MAX} "
-                        f"(dt must stay below {DT_SAFETY_MAX} of the binary contact time of the smallest floes)")
     for p in cfg["sweep"]["pressure_Pa"]:
         kappa = stiffness_number(cfg, p)
         if kappa < STIFFNESS_NUMBER_MIN:
             problems.append(f"stiffness number k_n/(p h) = {kappa:.3g} at sweep.pressure_Pa = {p:g} is below "
-                            f"{STIFFNESS_NUMBER_MIN:g}: overlaps would exceed ~1 % of a diameter; raise "
-                            f"numerics.stiffness_scale (now {stiffness_scale(cfg, p):g}) to at least "
-                            f"{STIFFNESS_NUMBER_MIN * p / cfg['floe']['youngs_modulus_Pa']:.3g}")
+                            f"{STIFFNESS_NUMBER_MIN:g}: overlaps would exceed ~1 % of a diameter; "
+                            + _stiffness_advice(cfg, p))
     return problems

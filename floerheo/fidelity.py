@@ -33,7 +33,7 @@ def apply(raw: dict) -> dict:
     """Copy of ``raw`` with the knobs of its fidelity level filled in where ``raw`` is silent."""
     out = copy.deepcopy(raw)
     level = raw.get("fidelity")
-    if level not in LEVELS:
+    if not isinstance(level, str) or level not in LEVELS:
         return out  # no level, or an unknown one (the schema names the allowed ones)
     for section, values in LEVELS[level].items():
         node = out.setdefault(section, {})

@@ -148,20 +148,30 @@ def summarise(radii_m, kind, alpha, beta_m, total_area_target_m2) -> FSDSummary:
     )
 
 
+def diameter_cap_m(cfg: dict) -> float:
+    """Largest diameter allowed [m]: fsd.d_max_box_fraction of the final box side
+    sqrt(S_tot / c_final), or fsd.d_max_m where that is smaller."""
+    fsd = cfg["fsd"]
+    box_side = np.sqrt(fsd["total_area_m2"] / cfg["preparation"]["concentration_final"])
+    d_cap = fsd["d_max_box_fraction"] * box_side
+    return d_cap if fsd["d_max_m"] is None else min(d_cap, fsd["d_max_m"])
+
+
+def floe_set_distribution(cfg: dict, alpha: float, beta_m: float):
+    """The size distribution the floe set (alpha, beta) is drawn from."""
+    fsd = cfg["fsd"]
+    if fsd["kind"] == "uniform":
+        return UniformDiameter(fsd["uniform_d0_m"])
+    return TaperedPowerLaw(alpha, beta_m, fsd["d_min_m"] / 2, diameter_cap_m(cfg) / 2)
+
+
 def floe_set_radii(cfg: dict, alpha: float, beta_m: float) -> tuple[np.ndarray, FSDSummary]:
     """Radii [m] of the floe set (alpha, beta) under config ``cfg`` and its summary."""
     fsd = cfg["fsd"]
     s_tot = fsd["total_area_m2"]
-    box_side = np.sqrt(s_tot / cfg["preparation"]["concentration_final"])
-    d_cap = fsd["d_max_box_fraction"] * box_side
-    if fsd["d_max_m"] is not None:
-        d_cap = min(d_cap, fsd["d_max_m"])
     # A seed per floe set, so every set is reproducible on its own.
     rng = np.random.default_rng([fsd["seed"], int(round(alpha * 1000)), int(round(beta_m * 1000))])
+    radii = sample_total_area(floe_set_distribution(cfg, alpha, beta_m), s_tot, rng)
     if fsd["kind"] == "uniform":
-        dist = UniformDiameter(fsd["uniform_d0_m"])
-        radii = sample_total_area(dist, s_tot, rng)
         return radii, summarise(radii, "uniform", None, None, s_tot)
-    dist = TaperedPowerLaw(alpha, beta_m, fsd["d_min_m"] / 2, d_cap / 2)
-    radii = sample_total_area(dist, s_tot, rng)
     return radii, summarise(radii, "tapered_power_law", alpha, beta_m, s_tot)
