@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-shear-modes crosscheck
+.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-shear-modes crosscheck
 
 all: demo
 
@@ -36,6 +36,10 @@ demo: setup
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+# Every config mutation of tests/test_config_fuzz.py (the test suite runs a sample).
+fuzz-config: setup
+	FLOERHEO_FUZZ=full $(BIN)/python -m pytest -q tests/test_config_fuzz.py
 
 sweep-dry-run: setup
 	$(BIN)/snakemake -n --configfile config/herman2022.yaml

@@ -5,7 +5,7 @@ import copy
 import pytest
 import yaml
 
-from floerheo import config
+from floerheo import config, contact, preflight
 
 from .conftest import REPO
 
@@ -87,23 +87,215 @@ def test_config_files_parse_as_yaml():
         config.validate(yaml.safe_load((REPO / name).read_text()))
 
 
-def test_cli_validate(capsys, tmp_path):
-    from floerheo import cli
-
-    assert cli.main(["validate", str(REPO / "config" / "herman2022.yaml")]) == 0
-    assert "252 run groups x 17 theta steps" in capsys.readouterr().out
-    bad = tmp_path / "bad.yaml"
-    bad.write_text((REPO / "config" / "config.yaml").read_text().replace("pressure_Pa: [6000]", "pressure_Pa: [-1]"))
-    assert cli.main(["validate", str(bad)]) == 2
-    assert "sweep.pressure_Pa[0] = -1 is outside the allowed range (0, inf)" in capsys.readouterr().err
-
-
 def test_preflight_refuses_a_too_large_time_step(raw_default_cfg):
     msg = _bad(raw_default_cfg, ("numerics", "dt_safety"), 0.3)
-    assert "numerics.dt_safety = 0.3 exceeds the stability limit 0.2" in msg
+    assert "numerics.dt_safety = 0.3 is outside the allowed range (0, 0.2] (the stability limit" in msg
 
 
 def test_preflight_refuses_a_too_soft_contact(raw_default_cfg):
     msg = _bad(raw_default_cfg, ("numerics", "stiffness_scale"), 1e-5)
     assert "stiffness number k_n/(p h) = 8.33 at sweep.pressure_Pa = 6000 is below 100" in msg
-    assert "to at least 0.00012" in msg
+    assert "raise numerics.stiffness_scale (now 1e-05) to at least 0.00012" in msg
+
+
+def test_advice_for_a_too_soft_contact_names_only_allowed_values(raw_default_cfg):
+    """At p > E / 100 even the faithful k_n = E h is too soft: no stiffness_scale above 1 is advised."""
+    raw = copy.deepcopy(raw_default_cfg)
+    raw["sweep"]["pressure_Pa"] = [1e8]  # E / p = 50
+    msg = _bad(raw, ("numerics", "stiffness_number"), None)
+    assert "stiffness number k_n/(p h) = 50 at sweep.pressure_Pa = 1e+08" in msg
+    assert "lower sweep.pressure_Pa to at most 5e+07 Pa" in msg and "stiffness_scale" not in msg
+
+
+def test_limits_have_one_owner():
+    """The schema bounds, the checks and the decks' -var all take the limits from floerheo.contact."""
+    numerics = config.load_schema()["properties"]["numerics"]["properties"]
+    assert numerics["dt_safety"]["maximum"] == contact.DT_SAFETY_MAX
+    assert numerics["stiffness_number"]["minimum"] == contact.STIFFNESS_NUMBER_MIN
+    assert numerics["skin_d_min"]["maximum"] == contact.SKIN_D_MIN_MAX
+    cfg = config.load(REPO / ".test" / "config.yaml")
+    assert contact.material_variables(cfg)["dt_safety_max"] == contact.DT_SAFETY_MAX
+    deck = (REPO / "inputs" / "include" / "timestep.lmp").read_text()
+    assert f"variable dt_safety_max index {contact.DT_SAFETY_MAX:g}\n" in deck  # hand runs: same default
+
+
+# --- repeated values and keys -------------------------------------------------------------
+
+@pytest.mark.parametrize("path,value,repeat", [
+    (("sweep", "alpha"), [1.5, 1.5], "1.5"),
+    (("sweep", "alpha"), [1.2, 1.2000001], "1.2"),  # one results folder alpha~1.2
+    (("sweep", "beta_m"), [20, 20.0], "20"),
+    (("sweep", "pressure_Pa"), [6000, 600, 6000], "6000"),
+    (("sweep", "version"), ["A", "B", "A"], "A"),
+    (("lees_edwards", "inertial_numbers"), [0.1, 0.1], "0.1"),
+])
+def test_repeated_sweep_values_are_refused(raw_default_cfg, path, value, repeat):
+    msg = _bad(raw_default_cfg, path, value)
+    assert f"{'.'.join(path)} = {value!r} repeats {repeat}:" in msg and "duplicates rows" in msg
+
+
+def test_yaml_keys_given_twice_are_refused(tmp_path):
+    text = (REPO / "config" / "config.yaml").read_text()
+    for dup in ("name: other\n", "shear:\n  window_s: 10\n"):
+        path = tmp_path / "dup.yaml"
+        path.write_text(text + dup)
+        with pytest.raises(config.ConfigError, match=f"key '{dup.split(':')[0]}' given twice in one mapping"):
+            config.load(path)
+    path.write_text(text.replace("  d_min_m: 6.0\n", "  d_min_m: 6.0\n  d_min_m: 8.0\n"))
+    with pytest.raises(config.ConfigError, match=r"key 'd_min_m' given twice in one mapping \(lines 24 and 25\)"):
+        config.load(path)
+
+
+def test_zero_drag_with_version_b_is_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("ocean", "drag_coefficient"), 0.0)
+    assert "makes version B a copy of version A" in msg
+
+
+# --- non-finite numbers -------------------------------------------------------------------
+
+@pytest.mark.parametrize("old,new,field", [
+    ("\nfidelity: quick\n", "\nfidelity: quick\nnumerics:\n  stiffness_number: .nan\n",
+     "numerics.stiffness_number = nan"),
+    ("  d_min_m: 6.0", "  d_min_m: 6.0\n  d_max_m: .nan", "fsd.d_max_m = nan"),
+    ("  theta_step_deg: 3", "  theta_step_deg: .nan", "shear.theta_step_deg = nan"),
+    ("  alpha: [1.2, 1.8]", "  alpha: [1.2, .inf]", "sweep.alpha[1] = inf"),
+    ("  compress_time_s: 100", "  compress_time_s: -.inf", "preparation.compress_time_s = -inf"),
+    ("  frames_per_window: 30", "  frames_per_window: .inf", "output.frames_per_window = inf"),
+])
+def test_non_finite_numbers_are_refused_with_the_field(tmp_path, old, new, field):
+    path = tmp_path / "c.yaml"
+    text = (REPO / "config" / "config.yaml").read_text()
+    assert old in text
+    path.write_text(text.replace(old, new))
+    with pytest.raises(config.ConfigError) as exc:
+        config.load(path)
+    assert f"{field}: numbers must be finite" in str(exc.value)
+
+
+# --- inputs that cannot work ----------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["..", ".", ".hidden", "-rf", "a/b", "a b", "x" * 101, ""])
+def test_names_that_are_not_a_plain_folder_name_are_refused(raw_default_cfg, name):
+    assert "name = " in _bad(raw_default_cfg, ("name",), name)
+
+
+def test_plain_names_are_accepted(raw_default_cfg):
+    for name in ("run-1.2_b", "A", "2026"):
+        assert config.validate({**raw_default_cfg, "name": name})["name"] == name
+
+
+def test_whole_numbers_written_as_floats_are_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("output", "frames_per_window"), 40.0)
+    assert "output.frames_per_window = 40.0 must be a whole number" in msg
+
+
+def _uniform(total_area_m2, **sections):
+    raw = {"name": "u", "sweep": {"alpha": [1.5], "beta_m": [10], "pressure_Pa": [6000], "version": ["A"]},
+           "fsd": {"kind": "uniform", "uniform_d0_m": 10.0, "total_area_m2": total_area_m2},
+           "numerics": {"stiffness_number": 800}}
+    raw.update(sections)
+    return raw
+
+
+@pytest.mark.parametrize("n_floes", [18, 19, 20])
+def test_too_few_floes_for_the_rigid_top_are_refused(n_floes):
+    """LAMMPS stops with 'One or zero atoms in rigid body' at 18-19 floes."""
+    with pytest.raises(config.ConfigError) as exc:
+        config.validate(_uniform(n_floes * 79.0))  # mean floe area of d in [8, 12] m: 79.6 m^2
+    msg = str(exc.value)
+    assert "in the rigid top (shear.top_fraction = 0.1)" in msg and "each needs at least 5" in msg
+    assert "raise fsd.total_area_m2 to at least" in msg
+
+
+def test_enough_floes_for_the_boundary_layers_are_accepted():
+    cfg = config.validate(_uniform(60 * 79.6, reduce={"profile_bins": 6}))
+    assert min(s.n_floes for s in preflight.assess(cfg).floe_sets) >= 50
+
+
+def test_a_diameter_cap_below_d_min_is_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("fsd", "d_max_box_fraction"), 0.01)
+    assert "fsd.d_max_box_fraction = 0.01 caps d_max at 4.339 m" in msg and "not above fsd.d_min_m = 6" in msg
+    assert "raise it above 0.0138" in msg
+
+
+def test_a_huge_skin_is_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("numerics", "skin_d_min"), 1000)
+    assert "numerics.skin_d_min = 1000 is outside the allowed range (0, 2.0]" in msg and "overflow" in msg
+
+
+def test_more_frames_than_the_window_has_steps_are_refused(raw_default_cfg):
+    """frames_per_window 100000 would lengthen the 300 s window 6.7x (one frame per step) and write GB."""
+    msg = _bad(raw_default_cfg, ("output", "frames_per_window"), 100000)
+    assert "output.frames_per_window = 100000 asks for more than one output every 10 time steps" in msg
+    assert "(9.16e+04 steps): at most 9159" in msg
+
+
+def test_too_many_mpi_ranks_are_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("run", "mpi_tasks"), 64)
+    assert "run.mpi_tasks = 64 exceeds one rank per 10 floes of the smallest floe set (210 floes): at most 21" in msg
+
+
+def test_a_run_of_too_many_time_steps_is_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("shear", "window_s"), 1e9)
+    assert "more than 1e+10 (years of compute; shear.spinup_s = 100 s + shear.window_s = 1e+09 s, 12 theta" in msg
+
+
+def test_a_floe_set_too_large_to_draw_is_refused(raw_default_cfg):
+    msg = _bad(raw_default_cfg, ("fsd", "total_area_m2"), 1e12)
+    assert "fsd.total_area_m2 = 1e+12 holds ~" in msg and "more than 1e+06" in msg
+
+
+# --- configs that cannot give usable rows (cells too few floes high) -----------------------
+
+def test_a_cell_a_couple_of_floes_high_is_refused(raw_default_cfg):
+    """A 100 m x 100 m cell of d_a ~ 30 m floes: the sheared layer is ~3 floes high."""
+    raw = copy.deepcopy(raw_default_cfg)
+    raw["fsd"].update(total_area_m2=8500, d_min_m=4.0, d_max_box_fraction=0.4)
+    raw["sweep"].update(alpha=[1.2], beta_m=[30])
+    with pytest.raises(config.ConfigError) as exc:
+        config.validate(raw)
+    msg = str(exc.value)
+    assert "no floe set can give usable rows: floe set alpha = 1.2, beta = 30 m: the sheared layer is" in msg
+    assert "at least 4 are needed" in msg
+
+
+def test_a_sweep_with_some_usable_floe_sets_runs_and_names_the_others():
+    """The published sweep keeps its 42 floe sets; the 7 whose sheared layer holds fewer than
+    4 floes of d_a are named (their rows are flagged), the rest are usable."""
+    a = preflight.assess(config.load(REPO / "config" / "herman2022.yaml"))
+    assert len(a.floe_sets) == 42 and len(a.notes) == 7
+    assert any(n.startswith("floe set alpha = 1, beta = 200 m: the sheared layer is 1265 m high, 2.0 floes")
+               for n in a.notes)
+    assert all(s.floes_across_layer >= preflight.MIN_FLOES_ACROSS_LAYER for s in a.floe_sets if not s.unusable_reason)
+
+
+def test_preflight_uses_the_floe_sets_the_jobs_draw(test_cfg):
+    from floerheo import fsd
+
+    (s,) = preflight.assess(test_cfg).floe_sets
+    radii, summary = fsd.floe_set_radii(test_cfg, 1.5, 10.0)
+    assert (s.n_floes, s.r_min_m, s.d_a_m) == (summary.n_floes, radii.min(), summary.d_a_sample_m)
+    assert s.layer_height_m == pytest.approx(0.8 * (summary.total_area_m2 / 0.84) ** 0.5)
+
+
+# --- files ----------------------------------------------------------------------------------
+
+def test_files_that_are_no_config_are_refused(tmp_path):
+    cases = {tmp_path / "missing.yaml": "no such configuration file", tmp_path: "not a file",
+             tmp_path / "bad.yaml": "not valid YAML", tmp_path / "empty.yaml": "must be a mapping",
+             tmp_path / "list.yaml": "must be a mapping", tmp_path / "braces.yaml": "'name' is a required property"}
+    (tmp_path / "bad.yaml").write_text("name: [x\n")
+    (tmp_path / "empty.yaml").write_text("")
+    (tmp_path / "list.yaml").write_text("- 1\n")
+    (tmp_path / "braces.yaml").write_text("{}\n")
+    for path, expected in cases.items():
+        with pytest.raises(config.ConfigError, match=expected):
+            config.load(path)
+
+
+def test_config_files_handed_to_the_workflow_are_checked(tmp_path):
+    """The workflow merges --configfile files itself: an empty mapping must not run the default."""
+    (tmp_path / "braces.yaml").write_text("{}\n")
+    with pytest.raises(config.ConfigError, match="must be a non-empty mapping"):
+        config.check_configfiles([REPO / "config" / "config.yaml", tmp_path / "braces.yaml"])
+    config.check_configfiles([REPO / "config" / "config.yaml"])

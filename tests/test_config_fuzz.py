@@ -27,13 +27,15 @@ BASES = {name: yaml.safe_load((REPO / path).read_text())
                             ("lees_edwards", ".test/lees_edwards.yaml")]}
 SCHEMA = config.load_schema()
 FULL = os.environ.get("FLOERHEO_FUZZ") == "full"
-SAMPLE_EVERY = 7
+SAMPLE_EVERY = 3
 MISSING = object()
 
 # Accepted mutations and why that is right: (field, kind) -> reason. "*" matches any field.
 ACCEPTED = {
     ("*", "missing"): "an optional key: its schema default applies (validate fills it in)",
     ("*", "zero:default"): "zero is this field's default or its valid lower bound",
+    ("fsd.d_max_m", "null"): "null is documented: no cap beyond d_max_box_fraction",
+    ("numerics.stiffness_number", "null"): "null is documented: k_n = stiffness_scale E h",
     ("fsd.seed", "zero"): "0 is a valid random seed",
     ("fsd.seed", "huge_int"): "any non-negative integer seeds numpy's SeedSequence",
     ("floe.poisson_ratio", "zero"): "nu = 0 is a valid Poisson ratio (k_t = k_n)",
@@ -93,11 +95,13 @@ def _get(node, path, default=MISSING):
 def _value_mutations(node, current):
     """(kind, value) for a field of schema ``node`` whose value is ``current``."""
     types = _types(node)
+    yield "null", None  # also what YAML makes of a key written without a value
     if "array" in types:
         first = current[0] if current else 0.0
         items = _types(node.get("items", {}))
         yield "wrong_type", first  # a scalar for a list
         yield "duplicate", [first, *current]
+        yield "empty", []
         if items & {"number", "integer"}:
             for kind, bad in _numbers(items):
                 yield kind, [bad, *current[1:]]
@@ -259,6 +263,6 @@ def test_the_fuzz_covers_every_schema_field_and_kind():
     fields = {m.field for m in ALL}
     assert {f for f, _ in _fields(SCHEMA)} <= fields
     kinds = {m.kind for m in ALL}
-    assert {"wrong_type", "nan", "inf", "negative", "zero", "huge", "duplicate", "unknown_key", "missing",
-            "yaml_duplicate_key"} <= kinds
+    assert {"wrong_type", "null", "nan", "inf", "negative", "zero", "huge", "duplicate", "empty", "unknown_key",
+            "missing", "yaml_duplicate_key"} <= kinds
     assert len(ALL) > 1000

@@ -72,10 +72,26 @@ def test_oblique_sliding_collision_tangential_impulse(tmp_path, ratio):
 
 def test_time_step_rule_matches_the_deck(tmp_path):
     cfg = config.validate({"name": "t", "sweep": {"alpha": [1.4], "beta_m": [20], "pressure_Pa": [1], "version": ["A"]},
-                           "fsd": {"total_area_m2": 1e4}})
+                           "fsd": {"total_area_m2": 1e5}})
     log = run_lmp(DECKS / "two_floes.lmp", tmp_path, {"r1": 1.0, "r2": 1.0, "n_steps": 1})
     line = [ln for ln in log.splitlines() if ln.startswith("floerheo: binary contact time")][0]
     dt_deck = float(line.split("= ")[-1].split()[0])
     assert_allclose(dt_deck, contact.time_step_s(cfg, 1.0), rtol=1e-10)
     # The measured contact time of the notes: 1.69 ms for r = 1 m at k_n = E h.
     assert_allclose(contact.binary_contact_time_s(920 * 0.5 * np.pi / 2, K_N), 1.69e-3, rtol=0.01)
+
+
+def test_deck_refuses_a_time_step_above_the_limit_it_is_passed(tmp_path):
+    """The deck's refusal uses the limit the workflow passes (contact.DT_SAFETY_MAX), not its own copy."""
+    import subprocess
+
+    from floerheo import lammps_run
+
+    def run(dt_safety, dt_safety_max):
+        cmd = lammps_run.command(DECKS / "two_floes.lmp", {"inputs": str(lammps_run.INPUTS_DIR), "n_steps": 1,
+                                                             "dt_safety": dt_safety, "dt_safety_max": dt_safety_max})
+        return subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+
+    assert run(0.05, 0.04).returncode != 0
+    assert "dt_safety = 0.05 exceeds the stability limit 0.04" in (tmp_path / "log.lammps").read_text()
+    assert run(0.05, contact.DT_SAFETY_MAX).returncode == 0
