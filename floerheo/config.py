@@ -54,7 +54,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
                 break
             if first is not key_node:
                 raise ConfigError(f"key {key!r} given twice in one mapping (lines {first.start_mark.line + 1} and "
-                                  f"{key_node.start_mark.line + 1} of {key_node.start_mark.name}): remove one")
+                                  f"{key_node.start_mark.line + 1}): remove one")
         return super().construct_mapping(node, deep)
 
 

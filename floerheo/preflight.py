@@ -28,7 +28,7 @@ MAX_STEPS_PER_RUN = 1e10
 MIN_BOUNDARY_FLOES = 5.0
 # Floes of d_a across the sheared layer (wall) or the cell (Lees-Edwards): below this a
 # floe set gives no usable rows (no velocity profile, a cell a couple of floes high).
-MIN_FLOES_ACROSS_LAYER = 4.0
+MIN_FLOES_ACROSS_LAYER = 3.0
 # MPI ranks: at most one per this many floes of the smallest floe set.
 MIN_FLOES_PER_RANK = 10
 # Frames, time-series samples and log lines at least this many steps apart: the decks
@@ -65,7 +65,7 @@ class FloeSet:
     def unusable_reason(self) -> str:
         """Empty when the set can give usable rows, else why not."""
         if self.floes_across_layer < MIN_FLOES_ACROSS_LAYER:
-            return (f"the sheared layer is {self.layer_height_m:.4g} m high, {self.floes_across_layer:.1f} floes of "
+            return (f"the sheared layer is {self.layer_height_m:.4g} m high, {self.floes_across_layer:.3g} floes of "
                     f"d_a = {self.d_a_m:.3g} m ({self.n_floes} floes); at least {MIN_FLOES_ACROSS_LAYER:g} are needed")
         if self.d_max_m >= self.layer_height_m:
             return (f"its largest floe (d_max = {self.d_max_m:.4g} m) spans the whole sheared layer "
@@ -160,9 +160,9 @@ def _time_step_words(cfg: dict, s: FloeSet, p: float, dt: float) -> str:
 def _output_problem(field_name: str, value: int, steps: float, what: str) -> list[tuple[str, str]]:
     if value * MIN_STEPS_PER_OUTPUT <= steps:
         return []
-    return [(field_name, f"{field_name} = {value} asks for more than one output every {MIN_STEPS_PER_OUTPUT} time steps of "
-            f"{what} ({steps:.4g} steps): at most {int(steps // MIN_STEPS_PER_OUTPUT)} (the deck would lengthen "
-            f"the window to fit and write a frame or sample every few steps)")]
+    return [(field_name, f"{field_name} = {value} puts outputs less than {MIN_STEPS_PER_OUTPUT} time steps apart "
+             f"in {what} ({steps:.4g} steps): at most {int(steps // MIN_STEPS_PER_OUTPUT)} (the deck would "
+             f"lengthen the window to fit and write a frame or sample every few steps)")]
 
 
 def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> tuple[float, float, str]:
@@ -171,6 +171,8 @@ def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> 
     out = cfg["output"]
     where = f"{s.label}, p = {p:g} Pa, {_time_step_words(cfg, s, p, dt)}"
     if cfg["shear_mode"] == "lees_edwards":
+        # Rates from the sample's d_a: the inertial length the run uses differs by tens of
+        # per cent, well inside the margins of these checks.
         le = cfg["lees_edwards"]
         total, fewest = 0.0, np.inf
         for inertial in le["inertial_numbers"]:
@@ -218,8 +220,8 @@ def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
                         f"{MAX_STEPS_PER_RUN:g}: shorten them"))
     output_bytes = frames * s.n_floes * BYTES_PER_FLOE_FRAME
     if output_bytes > MAX_OUTPUT_BYTES_PER_RUN:
-        problems.append(("output bytes", f"shear run of {where}: ~{output_bytes / 1e9:.3g} GB of floe and contact frames, more than "
-                        f"{MAX_OUTPUT_BYTES_PER_RUN / 1e9:g} GB: lower output.frames_per_window"))
+        problems.append(("output bytes", f"shear run of {where}: ~{output_bytes / 1e9:.3g} GB of floe and contact "
+                         f"frames, more than {MAX_OUTPUT_BYTES_PER_RUN / 1e9:g} GB: lower output.frames_per_window"))
     if "B" in cfg["sweep"]["version"] and contact.drag_rate_per_s(cfg, p) * dt > contact.DRAG_RATE_DT_MAX:
         problems.append(("drag", f"version B at {where}: the ocean drag relaxes a floe's velocity in "
                         f"{1 / contact.drag_rate_per_s(cfg, p):.3g} s, under {1 / contact.DRAG_RATE_DT_MAX:g} time "

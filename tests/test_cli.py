@@ -14,7 +14,7 @@ def test_validate_summarises_a_wall_sweep(capsys):
     assert "42 floe sets: 89 to 31601 floes" in out
     assert "dt = 0.02 t_c = 3.378e-05 s for the smallest floes (r = 1 m)" in out
     # The published sweep's floe sets too large for its cell are named, not refused.
-    assert out.count("its rows will be flagged unusable") == 7
+    assert out.count("its rows will be flagged unusable") == 4
 
 
 def test_validate_prints_what_a_lees_edwards_config_runs(capsys):

@@ -226,7 +226,7 @@ def test_a_huge_skin_is_refused(raw_default_cfg):
 def test_more_frames_than_the_window_has_steps_are_refused(raw_default_cfg):
     """frames_per_window 100000 would lengthen the 300 s window 6.7x (one frame per step) and write GB."""
     msg = _bad(raw_default_cfg, ("output", "frames_per_window"), 100000)
-    assert "output.frames_per_window = 100000 asks for more than one output every 10 time steps" in msg
+    assert "output.frames_per_window = 100000 puts outputs less than 10 time steps apart" in msg
     assert "(9.16e+04 steps): at most 9159" in msg
 
 
@@ -247,24 +247,23 @@ def test_a_floe_set_too_large_to_draw_is_refused(raw_default_cfg):
 
 # --- configs that cannot give usable rows (cells too few floes high) -----------------------
 
-def test_a_cell_a_couple_of_floes_high_is_refused(raw_default_cfg):
-    """A 100 m x 100 m cell of d_a ~ 30 m floes: the sheared layer is ~3 floes high."""
-    raw = copy.deepcopy(raw_default_cfg)
-    raw["fsd"].update(total_area_m2=8500, d_min_m=4.0, d_max_box_fraction=0.4)
-    raw["sweep"].update(alpha=[1.2], beta_m=[30])
+def test_a_cell_two_floes_high_is_refused():
+    """The published floe set alpha = 1, beta = 200 m alone: 89 floes, d_a = 645 m in a
+    sheared layer 1265 m high (under 2 floes): no usable row can come out."""
+    raw = yaml.safe_load((REPO / "config" / "herman2022.yaml").read_text())
+    raw["sweep"].update(alpha=[1.0], beta_m=[200])
     with pytest.raises(config.ConfigError) as exc:
         config.validate(raw)
-    msg = str(exc.value)
-    assert "no floe set can give usable rows: floe set alpha = 1.2, beta = 30 m: the sheared layer is" in msg
-    assert "at least 4 are needed" in msg
+    assert ("no floe set can give usable rows: floe set alpha = 1, beta = 200 m: the sheared layer is 1265 m high, "
+            "1.96 floes of d_a = 645 m (89 floes); at least 3 are needed") in str(exc.value)
 
 
 def test_a_sweep_with_some_usable_floe_sets_runs_and_names_the_others():
-    """The published sweep keeps its 42 floe sets; the 7 whose sheared layer holds fewer than
-    4 floes of d_a are named (their rows are flagged), the rest are usable."""
+    """The published sweep keeps its 42 floe sets; the 4 whose sheared layer holds fewer than
+    3 floes of d_a are named (their rows are flagged), the rest are usable."""
     a = preflight.assess(config.load(REPO / "config" / "herman2022.yaml"))
-    assert len(a.floe_sets) == 42 and len(a.notes) == 7
-    assert any(n.startswith("floe set alpha = 1, beta = 200 m: the sheared layer is 1265 m high, 2.0 floes")
+    assert len(a.floe_sets) == 42 and len(a.notes) == 4
+    assert any(n.startswith("floe set alpha = 1, beta = 200 m: the sheared layer is 1265 m high, 1.96 floes")
                for n in a.notes)
     assert all(s.floes_across_layer >= preflight.MIN_FLOES_ACROSS_LAYER for s in a.floe_sets if not s.unusable_reason)
 

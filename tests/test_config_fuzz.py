@@ -41,7 +41,7 @@ ACCEPTED = {
     ("floe.poisson_ratio", "zero"): "nu = 0 is a valid Poisson ratio (k_t = k_n)",
     ("floe.friction", "zero"): "frictionless floes are a valid granular case",
     ("floe.friction", "huge"): "the Coulomb cap is never reached: the no-sliding limit",
-    ("floe.tangential_damping_ratio", "zero"): "no tangential damping is valid (energy tests use it)",
+    ("floe.tangential_damping_ratio", "zero"): "no tangential damping is valid (the energy tests use it)",
     ("ocean.velocity_m_s", "negative"): "an ocean current towards -x1 or -x2",
     ("ocean.velocity_m_s", "zero"): "ocean at rest (the default)",
     ("shear.theta_start_deg", "zero"): "the default: start from theta = 0",
@@ -57,7 +57,7 @@ ACCEPTED = {
     ("floe.youngs_modulus_Pa", "huge:stiffness_number"): "k_n = stiffness_number p h does not depend on E",
     ("floe.density_kg_m3", "huge:lees_edwards"): "rates scale with sqrt(p / rho) and dt with sqrt(rho): the same "
                                                  "dimensionless Lees-Edwards run",
-    ("lees_edwards.pressure_time_s", "huge"): "a feedback too slow to hold the pressure: rows flagged, not run-breaking",
+    ("lees_edwards.pressure_time_s", "huge"): "a feedback too slow to hold the pressure: its rows are flagged",
 }
 @dataclass(frozen=True)
 class Mutation:
