@@ -1,15 +1,24 @@
-"""Read what the shear deck writes: floe frames (MDAnalysis), contact frames, time series.
+"""Read what the shear decks write, and refuse files that are not what the run said it wrote.
 
-Frames are LAMMPS custom dumps (id type radius x y z vx vy vz omegaz) read with
-MDAnalysis, whose LAMMPS dump reader takes the extra columns. MDAnalysis shifts
-positions so the box starts at 0; with a shrink-wrapped x2 that origin moves
-between frames, so heights are measured from the frozen bottom layer instead
-(see ``Frame.height_m``).
+Files: LAMMPS dumps (per-floe frames of `dump custom`, per-contact frames of
+`dump local`), the `fix print` time series, the `fix ave/chunk` profiles of the
+Lees-Edwards deck, and cell.json (the deck's geometry and step counts).
+
+A file cut short (a killed run, a full disk, a copy interrupted) parses as a
+shorter but plausible run. Every reader therefore checks what it reads against
+what the run declared: each dump frame against its own header (`ITEM: NUMBER OF
+ATOMS` / `ENTRIES`), the number of frames and of window samples against the
+counts of cell.json (``expected_*`` arguments, from :func:`wall_counts` or
+:func:`lees_edwards_counts`), and refuses with :class:`TruncatedOutputError`
+naming the file. :func:`check_run_dir` checks a whole run folder.
+
+Numbers are read at full (float64) precision.
 """
 
 from __future__ import annotations
 
-import warnings
+import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +26,138 @@ import numpy as np
 import pandas as pd
 
 CONTACT_COLUMNS = ["i", "j", "type_i", "type_j", "fn_x", "fn_y", "ft_x", "ft_y", "dx", "dy"]
+FRAME_COLUMNS = ["id", "type", "radius", "x", "y", "vx", "vy", "omegaz"]
+
+
+class TruncatedOutputError(ValueError):
+    """An output file is cut short or corrupted: it does not hold what its run said it wrote."""
+
+    def __init__(self, path: str | Path, problem: str):
+        self.path = Path(path)
+        super().__init__(f"{self.path}: {problem}; the file is truncated or corrupted "
+                         "(rerun the job that writes it)")
+
+
+# --- what a run writes --------------------------------------------------------------------
+
+def outputs_in_run(start_step: int, n_steps: int, every: int) -> int:
+    """Number of outputs of a LAMMPS dump / fix print / fix ave/chunk every ``every`` steps during
+    one run of ``n_steps`` from ``start_step``: one per multiple of ``every`` in
+    [start, start + n_steps], the first step included (LAMMPS writes it at the run's set-up)."""
+    first = -(-start_step // every) * every
+    last = (start_step + n_steps) // every * every
+    return max(0, (last - first) // every + 1)
+
+
+def new_samples(start_step: int, n_steps: int, every: int) -> int:
+    """Outputs of a run after its first step, i.e. without the set-up sample that repeats the
+    previous run's last one: the multiples of ``every`` in (start, start + n_steps]."""
+    return (start_step + n_steps) // every - start_step // every
+
+
+@dataclass(frozen=True)
+class RunCounts:
+    """What a shear run declares it wrote, per window (theta step or shear rate)."""
+    frames: list[int] | None      # frames of each window's dumps (None: the mode writes no dumps)
+    window_samples: list[int]     # time-series rows of each window after the spin-up's last one
+
+
+_WALL_KEYS = ("n_theta", "n_spinup", "n_window", "n_frame", "n_timeseries")
+_LE_KEYS = ("n_rates", "timeseries_per_window")
+
+
+def wall_counts(cell: dict) -> RunCounts:
+    """Counts of the wall-driven deck (inputs/shear_wall.lmp): theta step k runs a spin-up of
+    n_spinup steps then a window of n_window steps, one after the other from step 0."""
+    n_spin, n_win = int(cell["n_spinup"]), int(cell["n_window"])
+    starts = [k * (n_spin + n_win) + n_spin for k in range(int(cell["n_theta"]))]
+    return RunCounts(frames=[outputs_in_run(s, n_win, int(cell["n_frame"])) for s in starts],
+                     window_samples=[new_samples(s, n_win, int(cell["n_timeseries"])) for s in starts])
+
+
+def lees_edwards_counts(cell: dict) -> RunCounts:
+    """Counts of the Lees-Edwards deck: each rate's window is timeseries_per_window sampling
+    intervals long, so it holds that many samples after its first step."""
+    return RunCounts(frames=None, window_samples=[int(cell["timeseries_per_window"])] * int(cell["n_rates"]))
+
+
+# --- readers ------------------------------------------------------------------------------
+
+def read_cell(path: str | Path) -> dict:
+    """cell.json of a shear run (geometry in m, forces in N, step counts)."""
+    path = Path(path)
+    try:
+        cell = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise TruncatedOutputError(path, f"not valid JSON ({exc})") from None
+    keys = _WALL_KEYS if "n_theta" in cell else _LE_KEYS
+    missing = [k for k in keys if k not in cell]
+    if missing:
+        raise TruncatedOutputError(path, f"lacks {missing}")
+    return cell
+
+
+def run_counts(cell: dict) -> RunCounts:
+    """The counts of whichever deck wrote ``cell``."""
+    return wall_counts(cell) if "n_theta" in cell else lees_edwards_counts(cell)
+
+
+@dataclass
+class DumpFrame:
+    step: int
+    box_lo: np.ndarray     # lower box bounds (x1, x2, x3) [m]
+    box_hi: np.ndarray
+    columns: list[str]
+    data: np.ndarray       # (rows, columns), float64
+
+
+def _lines(path: Path) -> list[str]:
+    text = path.read_text()
+    if text and not text.endswith("\n"):
+        raise TruncatedOutputError(path, "the last line is cut (no end of line)")
+    return text.splitlines()
+
+
+def _check_count(path: Path, what: str, found: int, expected: int | None) -> None:
+    if expected is not None and found != expected:
+        raise TruncatedOutputError(path, f"holds {found} {what}, the run wrote {expected}")
+
+
+def read_dump(path: str | Path, expected_frames: int | None = None) -> list[DumpFrame]:
+    """Frames of a LAMMPS text dump (`dump custom` or `dump local`), each checked against its
+    header's row count; ``expected_frames``: the number of frames the run wrote."""
+    path = Path(path)
+    lines = _lines(path)
+    frames, k = [], 0
+    while k < len(lines):
+        head = lines[k:k + 9]
+        if len(head) < 9 or head[0] != "ITEM: TIMESTEP" or not head[2].startswith("ITEM: NUMBER OF"):
+            raise TruncatedOutputError(path, f"no complete frame header at line {k + 1}")
+        step, n = int(head[1]), int(head[3])
+        columns = head[8].split()[2:]
+        rows = lines[k + 9:k + 9 + n]
+        if len(rows) < n:
+            raise TruncatedOutputError(path, f"frame at step {step} declares {n} rows, the file ends after {len(rows)}")
+        values = np.array(" ".join(rows).split(), dtype=float)
+        if values.size != n * len(columns):
+            raise TruncatedOutputError(path, f"frame at step {step}: a row does not hold {len(columns)} values")
+        bounds = np.array([[float(v) for v in ln.split()[:2]] for ln in head[5:8]])
+        frames.append(DumpFrame(step, bounds[:, 0], bounds[:, 1], columns, values.reshape(n, len(columns))))
+        k += 9 + n
+    _check_count(path, "frames", len(frames), expected_frames)
+    return frames
+
+
+def read_custom_dump(path: str | Path, expected_frames: int | None = None) -> dict:
+    """{step: (columns, array)} of a LAMMPS dump."""
+    return {f.step: (f.columns, f.data) for f in read_dump(path, expected_frames)}
+
+
+def column(frames: dict, name: str):
+    """(steps, values[step, row]) of one column of :func:`read_custom_dump`'s frames."""
+    steps = sorted(frames)
+    j = frames[steps[0]][0].index(name)
+    return np.array(steps), np.array([frames[s][1][:, j] for s in steps])
 
 
 @dataclass
@@ -25,8 +166,8 @@ class Frame:
     ids: np.ndarray        # atom ids, sorted
     types: np.ndarray      # 1 frozen bottom, 2 middle, 3 rigid top
     radius_m: np.ndarray
-    x_m: np.ndarray        # x1, wrapped into [0, L_x1)
-    y_m: np.ndarray        # x2 in MDAnalysis' shifted frame
+    x_m: np.ndarray        # x1 above the box's lower x1 bound
+    y_m: np.ndarray        # x2 above the box's lower x2 bound (shrink-wrapped: it moves)
     vx_m_s: np.ndarray
     vy_m_s: np.ndarray
     omega_rad_s: np.ndarray
@@ -39,51 +180,126 @@ class Frame:
         return self.y_m - (ycm_bottom - bottom_anchor_m)
 
 
-def read_frames(path: str | Path) -> list[Frame]:
-    import MDAnalysis as mda
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # missing masses/elements: irrelevant for floes
-        u = mda.Universe(str(path), format="LAMMPSDUMP", topology_format="LAMMPSDUMP",
-                         additional_columns=["radius", "omegaz"], dt=1.0)
-    order = np.argsort(u.atoms.ids)
-    ids = u.atoms.ids[order]
-    types = u.atoms.types.astype(int)[order]
-    frames = []
-    for ts in u.trajectory:
-        pos = ts.positions[order].astype(float)
-        vel = ts.velocities[order].astype(float)
-        frames.append(Frame(step=int(ts.data["step"]), ids=ids, types=types,
-                            radius_m=np.asarray(ts.data["radius"], dtype=float)[order],
-                            x_m=pos[:, 0], y_m=pos[:, 1], vx_m_s=vel[:, 0], vy_m_s=vel[:, 1],
-                            omega_rad_s=np.asarray(ts.data["omegaz"], dtype=float)[order]))
-    return frames
+def read_frames(path: str | Path, expected_frames: int | None = None) -> list[Frame]:
+    """Floe frames of the wall-driven deck's `dump custom` (id type radius x y z vx vy vz omegaz)."""
+    path = Path(path)
+    out = []
+    for f in read_dump(path, expected_frames):
+        missing = [c for c in FRAME_COLUMNS if c not in f.columns]
+        if missing:
+            raise TruncatedOutputError(path, f"frame at step {f.step} lacks the columns {missing}")
+        d = f.data[np.argsort(f.data[:, f.columns.index("id")])]
+        col = {name: d[:, f.columns.index(name)] for name in FRAME_COLUMNS}
+        if out and not np.array_equal(col["id"], out[0].ids):
+            raise TruncatedOutputError(path, f"frame at step {f.step} holds other floes than the first frame")
+        out.append(Frame(step=f.step, ids=col["id"].astype(int), types=col["type"].astype(int),
+                         radius_m=col["radius"], x_m=col["x"] - f.box_lo[0], y_m=col["y"] - f.box_lo[1],
+                         vx_m_s=col["vx"], vy_m_s=col["vy"], omega_rad_s=col["omegaz"]))
+    return out
 
 
-def read_contacts(path: str | Path) -> dict[int, np.ndarray]:
+def read_contacts(path: str | Path, expected_frames: int | None = None) -> dict[int, np.ndarray]:
     """Contact frames of a `dump local`: {step: array (n_contacts, 10)} in CONTACT_COLUMNS order.
 
     Forces [N] act on floe i; (dx, dy) = x_i - x_j [m] (periodic image resolved by LAMMPS).
     """
-    out: dict[int, np.ndarray] = {}
-    lines = Path(path).read_text().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step = int(lines[k + 1])
-            n = int(lines[k + 3])
-            start = k + 9
-            rows = lines[start:start + n]
-            out[step] = (np.loadtxt(rows, ndmin=2) if n else np.zeros((0, len(CONTACT_COLUMNS))))
-            k = start + n
-        else:
-            k += 1
+    path = Path(path)
+    out = {}
+    for f in read_dump(path, expected_frames):
+        if f.data.shape[0] and f.data.shape[1] != len(CONTACT_COLUMNS):
+            raise TruncatedOutputError(path, f"frame at step {f.step} holds {f.data.shape[1]} columns, "
+                                             f"not {len(CONTACT_COLUMNS)}")
+        out[f.step] = f.data if f.data.shape[0] else np.zeros((0, len(CONTACT_COLUMNS)))
     return out
 
 
-def read_timeseries(path: str | Path) -> pd.DataFrame:
-    """The deck's top-body time series (fix print): step, time_s, theta_index, phase (0 spin-up,
-    1 window), theta_deg, v_top_m_s, v_top_y_m_s, L_x2_m, ke_middle_J."""
-    with open(path) as fh:
-        header = fh.readline().lstrip("#").split()
-    return pd.read_csv(path, sep=r"\s+", comment="#", names=header)
+def _window_index_column(ts: pd.DataFrame) -> str:
+    return "theta_index" if "theta_index" in ts.columns else "rate_index"
+
+
+def read_timeseries(path: str | Path, window_samples: Sequence[int] | None = None) -> pd.DataFrame:
+    """A deck's `fix print` time series; columns named by its header line.
+
+    Wall-driven: step, time_s, theta_index, phase (0 spin-up, 1 window), theta_deg,
+    v_top_m_s, v_top_y_m_s, L_x2_m, ke_middle_J, S_xx_Nm, S_yy_Nm, S_xy_Nm. Lees-Edwards: see
+    its deck. ``window_samples``: the rows each window (theta step or rate, in order) holds
+    after the spin-up's last row (:class:`RunCounts`); the file must hold exactly those windows.
+    """
+    path = Path(path)
+    lines = _lines(path)
+    if not lines or not lines[0].startswith("#"):
+        raise TruncatedOutputError(path, "no header line")
+    header = lines[0].lstrip("#").split()
+    rows = [ln.split() for ln in lines[1:] if ln.strip() and not ln.startswith("#")]
+    bad = next((i for i, r in enumerate(rows) if len(r) != len(header)), None)
+    if bad is not None:
+        raise TruncatedOutputError(path, f"data row {bad + 1} holds {len(rows[bad])} values, not {len(header)}")
+    try:
+        ts = pd.DataFrame(np.array(rows, dtype=float).reshape(len(rows), len(header)), columns=header)
+    except ValueError as exc:
+        raise TruncatedOutputError(path, f"a value is not a number ({exc})") from None
+    for name in ("step", "theta_index", "rate_index", "phase"):
+        if name in ts.columns:
+            ts[name] = ts[name].astype(int)
+    if window_samples is not None:
+        _check_windows(path, ts, window_samples)
+    return ts
+
+
+def _check_windows(path: Path, ts: pd.DataFrame, window_samples: Sequence[int]) -> None:
+    idx = _window_index_column(ts)
+    found = sorted(ts[idx].unique())
+    if found != list(range(len(window_samples))):
+        raise TruncatedOutputError(path, f"holds the {idx} values {found}, the run wrote 0..{len(window_samples) - 1}")
+    steps, index, phase = ts.step.to_numpy(), ts[idx].to_numpy(), ts.phase.to_numpy()
+    for k, expected in enumerate(window_samples):
+        rows = np.flatnonzero((index == k) & (phase == 1))
+        # The window's set-up row repeats the step of the row before it when that step
+        # was an output step of both runs: it is not a new sample.
+        before = steps[rows[0] - 1] if rows.size and rows[0] > 0 else -1
+        _check_count(path, f"window samples for {idx} {k}", int(np.sum(steps[rows] > before)), expected)
+
+
+def read_chunk_profiles(path: str | Path, expected_frames: int | None = None) -> np.ndarray:
+    """Frames of a `fix ave/chunk` file with one value: array (frames, chunks, 4) of chunk,
+    coordinate (reduced), count, value; each frame checked against its header's chunk count."""
+    path = Path(path)
+    frames, n_chunks = [], None
+    for line in _lines(path):
+        if line.startswith("#"):
+            continue
+        parts = line.split()
+        if len(parts) == 3:  # frame header: step, number of chunks, total count
+            if frames and len(frames[-1]) != n_chunks:
+                raise TruncatedOutputError(path, f"frame {len(frames)} holds {len(frames[-1])} of its {n_chunks} chunks")
+            n_chunks = int(parts[1])
+            frames.append([])
+        elif len(parts) == 4 and frames:
+            frames[-1].append([float(p) for p in parts])
+        else:
+            raise TruncatedOutputError(path, f"unexpected line {line!r}")
+    if frames and len(frames[-1]) != n_chunks:
+        raise TruncatedOutputError(path, f"frame {len(frames)} holds {len(frames[-1])} of its {n_chunks} chunks")
+    _check_count(path, "frames", len(frames), expected_frames)
+    return np.array(frames).reshape(len(frames), n_chunks or 0, 4)
+
+
+# --- a whole run folder -------------------------------------------------------------------
+
+def check_run_dir(run_dir: str | Path) -> RunCounts:
+    """Check every output of a shear run folder (either deck) against its cell.json; return
+    the counts. Raises :class:`TruncatedOutputError` naming the first bad file, or
+    FileNotFoundError for a missing one."""
+    run_dir = Path(run_dir)
+    cell = read_cell(run_dir / "cell.json")
+    counts = run_counts(cell)
+    ts = read_timeseries(run_dir / "timeseries.txt", counts.window_samples)
+    for k in range(len(counts.window_samples)):
+        if counts.frames is not None:
+            read_frames(run_dir / f"frames_{k}.dump", counts.frames[k])
+            if (run_dir / f"contacts_{k}.dump").exists():
+                read_contacts(run_dir / f"contacts_{k}.dump", counts.frames[k])
+        else:
+            window = ts[(ts.rate_index == k) & (ts.phase == 1)]
+            read_chunk_profiles(run_dir / f"profile_{k}.txt", len(window))
+    return counts

@@ -61,22 +61,10 @@ def run_shear(cfg: dict, group: config.RunGroup, floes_csv, fsd_json, prepared_d
              inputs={"prepared.data": prepared_data}, mpi_tasks=mpi_tasks, mpi=mpi)
 
 
-def read_profile(path) -> pd.DataFrame:
-    """Window-mean u1 per x2 bin from the deck's fix ave/chunk file (instantaneous profiles)."""
-    rows, block = [], []
-    for line in Path(path).read_text().splitlines():
-        if line.startswith("#"):
-            continue
-        parts = line.split()
-        if len(parts) == 3:  # block header: step, number of chunks, total count
-            if block:
-                rows.append(block)
-            block = []
-        elif len(parts) == 4:  # chunk, coordinate (reduced), count, vx
-            block.append([float(p) for p in parts])
-    if block:
-        rows.append(block)
-    arr = np.array(rows)  # (frames, chunks, 4)
+def read_profile(path, expected_frames: int | None = None) -> pd.DataFrame:
+    """Window-mean u1 per x2 bin from the deck's fix ave/chunk file (instantaneous profiles,
+    ``expected_frames`` of them: one per window sample of the time series)."""
+    arr = dumps.read_chunk_profiles(path, expected_frames)  # (frames, chunks: chunk, x2/H, count, vx)
     return pd.DataFrame({"x2_over_H": arr[0, :, 1], "u1_m_s": arr[:, :, 3].mean(axis=0),
                          "u1_se": arr[:, :, 3].std(axis=0, ddof=1) / np.sqrt(arr.shape[0]),
                          "n_samples": arr[:, :, 2].sum(axis=0)})
@@ -92,8 +80,8 @@ def _drift_free(series: np.ndarray) -> bool:
 def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
     """steps.csv rows (one per target I) in the rheology.csv contract, and the profiles."""
     shear_dir = Path(shear_dir)
-    cell = json.loads((shear_dir / "cell.json").read_text())
-    ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
+    cell = dumps.read_cell(shear_dir / "cell.json")
+    ts = dumps.read_timeseries(shear_dir / "timeseries.txt", dumps.lees_edwards_counts(cell).window_samples)
     h, rho = cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"]
     d_a = fsd_info["d_a_closed_form_m"] or fsd_info["d_a_sample_m"]
     targets = sorted(cfg["lees_edwards"]["inertial_numbers"])
@@ -138,7 +126,7 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
             "steady": _drift_free(mu_series) and _drift_free(p),
             "kinetic_stress_reference": "imposed linear profile (compute temp/deform)",
         })
-        prof = read_profile(shear_dir / f"profile_{k}.txt")
+        prof = read_profile(shear_dir / f"profile_{k}.txt", expected_frames=len(w))
         prof.insert(0, "gamma_dot_per_s", gdot)
         prof.insert(0, "theta_deg", np.nan)
         prof.insert(0, "theta_index", k)

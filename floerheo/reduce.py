@@ -16,7 +16,6 @@ line (which moves with the top body).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -116,15 +115,16 @@ def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
 def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict):
     """Rows of steps.csv (one per theta step) and the velocity profiles of a run."""
     shear_dir = Path(shear_dir)
-    cell = json.loads((shear_dir / "cell.json").read_text())
-    ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
+    cell = dumps.read_cell(shear_dir / "cell.json")
+    counts = dumps.wall_counts(cell)
+    ts = dumps.read_timeseries(shear_dir / "timeseries.txt", counts.window_samples)
     rho = cfg["floe"]["density_kg_m3"]
     d_a = fsd_info["d_a_closed_form_m"] or fsd_info["d_a_sample_m"]
     out, profiles = [], []
     for k in range(int(cell["n_theta"])):
-        frames = dumps.read_frames(shear_dir / f"frames_{k}.dump")
+        frames = dumps.read_frames(shear_dir / f"frames_{k}.dump", counts.frames[k])
         contact_file = shear_dir / f"contacts_{k}.dump"
-        contacts = dumps.read_contacts(contact_file) if contact_file.exists() else None
+        contacts = dumps.read_contacts(contact_file, counts.frames[k]) if contact_file.exists() else None
         series, profile = reduce_window(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"])
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
         # Contact stress: from the contact frames when written, else the layer's summed stress/atom.

@@ -6,9 +6,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from floerheo import config, contact
+from floerheo.dumps import column, read_custom_dump
 
 from .conftest import DECKS, run_lmp
-from .lmp_dumps import column, read_custom_dump
 
 K_N = 5.0e9 * 0.5  # E h [N/m], faithful stiffness
 

@@ -5,9 +5,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from floerheo import plugins
+from floerheo.dumps import column, read_custom_dump
 
 from .conftest import DECKS, run_lmp
-from .lmp_dumps import column, read_custom_dump
 
 RHO_W, C_DW = 1027.0, 5.0e-3
 

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from floerheo.dumps import column, read_custom_dump
+
 from .conftest import DECKS, run_lmp
-from .lmp_dumps import column, read_custom_dump
 
 RHO, H = 920.0, 0.5
 

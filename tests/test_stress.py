@@ -6,9 +6,9 @@ import pandas as pd
 from numpy.testing import assert_allclose
 
 from floerheo import contact, dumps, stress
+from floerheo.dumps import read_custom_dump
 
 from .conftest import DECKS, run_lmp
-from .lmp_dumps import read_custom_dump
 
 
 def test_contact_stress_equals_summed_stress_atom(tmp_path, test_cfg, prepared_pack):

@@ -119,7 +119,7 @@ def binary_collisions() -> list[dict]:
     of the final velocities and spins, for sliding, sticking and damped contacts."""
     sys.path.insert(0, str(REPO_ROOT))
     from floerheo import lammps_run
-    from tests.lmp_dumps import column, read_custom_dump
+    from floerheo.dumps import column, read_custom_dump
 
     r1, r2, v0, k_n, nu = 2.0, 3.0, 1.0, 2.4e6, 0.33
     k_t = k_n * 2 * (1 - nu**2) / ((2 - nu) * (1 + nu))
