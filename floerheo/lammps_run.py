@@ -1,24 +1,44 @@
 """Run a LAMMPS deck, turn its failures into clear errors, publish outputs atomically.
 
-A run happens in a scratch folder beside its outputs. Only when LAMMPS exits
-cleanly are the declared outputs moved (``os.replace``, atomic on one file
-system) to their final names, so a crashed or interrupted rerun never leaves a
-half-written file that looks finished, nor touches an earlier finished result.
+A run happens in a scratch folder (``.lammps-<host>-<pid>-*``) beside its
+outputs. Only when LAMMPS exits cleanly are the declared outputs moved
+(``os.replace``, atomic on one file system) to their final names, so a crashed
+or interrupted rerun never leaves a half-written file that looks finished, nor
+touches an earlier finished result.
+
+The scratch folder is removed on every exit path: errors, timeouts, and SIGTERM
+or SIGINT (a scheduler, ``timeout``, Ctrl-C), which stop LAMMPS, remove the
+folder and then end the process as the signal would have (SIGTERM: exit status
+143 after the callers' own clean-up; SIGINT: KeyboardInterrupt). Only a
+SIGKILL leaves a folder behind; the next run in the same place removes it once
+its process is gone.
+
+LAMMPS splits a substituted ``${inputs}`` at spaces, so the decks' folder is
+linked into the scratch folder under the space-free name ``inputs``: a checkout
+whose path holds spaces works. Any other deck variable
+holding a path with white space is refused before LAMMPS starts.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
+import signal
+import socket
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 INPUTS_DIR = REPO_ROOT / "inputs"
+_SCRATCH_PREFIX = ".lammps-"
+_STOP_GRACE_S = 10.0  # how long LAMMPS (or mpiexec and its ranks) gets to stop on SIGTERM
 
 
 class LammpsError(RuntimeError):
@@ -70,6 +90,117 @@ def _diagnosis(log_text: str, stderr: str) -> str:
         "\n--- log tail ---\n" + tail
 
 
+class _Interrupted(BaseException):
+    """SIGTERM or SIGINT arrived while LAMMPS ran (BaseException: no ``except Exception`` eats it)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+    """Turn SIGTERM and SIGINT into :class:`_Interrupted` for the block (main thread only:
+    Python takes signals there); afterwards, hand a caught signal on as it would have acted."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+
+    def handler(signum, frame):
+        if not caught:  # a second signal must not cut the clean-up short
+            caught.append(signum)
+            raise _Interrupted(signum)
+    previous = {}
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        if signal.getsignal(sig) is not signal.SIG_IGN:  # an ignored signal stays ignored
+            previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    except _Interrupted as exc:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+        previous = {}
+        old = signal.getsignal(exc.signum)
+        if callable(old):
+            old(exc.signum, None)  # e.g. Python's SIGINT handler: KeyboardInterrupt
+        raise SystemExit(128 + exc.signum) from None  # SIGTERM's default: end, exit status 143
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
+def _parent_pid(pid: int) -> int | None:
+    """Parent of a running process, from /proc (Linux); None once it is gone (or a zombie)."""
+    try:
+        state, ppid = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[:2]
+    except (OSError, ValueError):
+        return None
+    return int(ppid) if state != "Z" else None
+
+
+def _descendants(pid: int) -> list[int]:
+    """Live child processes of ``pid``, recursively: the wheel's `lmp` is a Python wrapper
+    that starts the LAMMPS binary (or mpiexec its ranks) as its own child."""
+    children: dict[int, list[int]] = {}
+    for d in Path("/proc").glob("[0-9]*"):
+        ppid = _parent_pid(int(d.name))
+        if ppid is not None:
+            children.setdefault(ppid, []).append(int(d.name))
+    out, todo = [], [pid]
+    while todo:
+        kids = children.get(todo.pop(), [])
+        out += kids
+        todo += kids
+    return out
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    """Stop LAMMPS and everything it started: SIGTERM (mpiexec passes it to its ranks), then
+    SIGKILL after a grace time; return once none of them runs (nothing writes to scratch)."""
+    if proc.poll() is not None:
+        return
+    tree = [proc.pid] + _descendants(proc.pid)
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        for pid in tree:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, sig)
+        deadline = time.monotonic() + _STOP_GRACE_S
+        while (proc.poll() is None or any(_parent_pid(pid) is not None for pid in tree)) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        if proc.poll() is not None and not any(_parent_pid(pid) is not None for pid in tree):
+            break
+    proc.wait()
+
+
+def _remove_orphaned_scratch(folder: Path) -> None:
+    """Remove scratch folders of this host whose process is gone (it was SIGKILLed)."""
+    host = socket.gethostname()
+    for d in folder.glob(f"{_SCRATCH_PREFIX}{host}-*-*"):
+        pid = d.name[len(f"{_SCRATCH_PREFIX}{host}-"):].split("-")[0]
+        if not pid.isdigit():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            shutil.rmtree(d, ignore_errors=True)
+        except PermissionError:
+            pass  # alive, another user's
+
+
+def _deck_variables(variables: dict) -> dict:
+    """Variables as the deck sees them from its scratch folder, ``inputs`` a relative link."""
+    variables = {"inputs": "inputs", **{k: v for k, v in variables.items() if k != "inputs"}}
+    for name, value in variables.items():
+        for v in value if isinstance(value, (list, tuple)) else [value]:
+            # A path is one word to the deck; (a list of numbers in one string is meant to split)
+            if (isinstance(v, Path) or "/" in str(v)) and re.search(r"\s", str(v)):
+                raise ValueError(f"deck variable {name} = {str(v)!r}: a path holding white space, which "
+                                 "LAMMPS splits into several words; pass it in `inputs` (linked into the "
+                                 "scratch folder under a name without spaces)")
+    return variables
+
+
 def run_deck(deck: str | Path, variables: dict, outputs: dict[str, str | Path], log_path: str | Path,
              inputs: dict[str, str | Path] | None = None, mpi_tasks: int = 1, mpi: str = "mpiexec",
              timeout_s: float | None = None) -> LammpsRun:
@@ -77,42 +208,56 @@ def run_deck(deck: str | Path, variables: dict, outputs: dict[str, str | Path], 
 
     ``inputs`` maps a file name seen by the deck to a path (linked into the
     scratch folder); ``outputs`` maps a file name written by the deck to its
-    final path. The LAMMPS log is kept at ``log_path`` whether the run
-    succeeds or fails (a failed run's log goes to ``<log_path>.failed``).
+    final path. The variable ``inputs`` (default: the package's decks folder)
+    is linked in as ``inputs``. The LAMMPS log is kept at ``log_path`` whether
+    the run succeeds or fails (a failed run's log goes to ``<log_path>.failed``,
+    removed again by a later successful run).
     """
     log_path = Path(log_path)
     log_path.parent.mkdir(parents=True, exist_ok=True)
-    variables = {"inputs": str(INPUTS_DIR), **variables}
-    scratch = Path(tempfile.mkdtemp(prefix=".lammps-", dir=log_path.parent))
-    try:
-        for name, src in (inputs or {}).items():
-            os.symlink(Path(src).resolve(), scratch / name)
-        cmd = command(Path(deck).resolve(), variables, mpi_tasks, mpi)
-        env = dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1"))
+    inputs_dir = Path(variables.get("inputs", INPUTS_DIR)).resolve()
+    deck_vars = _deck_variables(variables)
+    links = {"inputs": inputs_dir, **{name: Path(src).resolve() for name, src in (inputs or {}).items()}}
+    if "inputs" in (inputs or {}):
+        raise ValueError("'inputs' is the name of the decks' folder in the scratch folder; name the file otherwise")
+    failed = log_path.with_name(log_path.name + ".failed")
+    _remove_orphaned_scratch(log_path.parent)
+    prefix = f"{_SCRATCH_PREFIX}{socket.gethostname()}-{os.getpid()}-"
+    with _signals_interrupt():
+        scratch = Path(tempfile.mkdtemp(prefix=prefix, dir=log_path.parent))
+        proc = None
         try:
-            proc = subprocess.run(cmd, cwd=scratch, capture_output=True, text=True, timeout=timeout_s, env=env)
-            returncode, stderr = proc.returncode, proc.stdout + proc.stderr
-        except subprocess.TimeoutExpired as exc:
-            returncode, stderr = -9, f"timed out after {timeout_s} s: {exc}"
-        log_file = scratch / "log.lammps"
-        log_text = log_file.read_text(errors="replace") if log_file.exists() else ""
-        if returncode != 0 or "\nERROR" in "\n" + log_text:
-            failed = log_path.with_name(log_path.name + ".failed")
-            failed.write_text(log_text + "\n--- stdout/stderr ---\n" + stderr)
-            raise LammpsError(f"LAMMPS run of {Path(deck).name} failed (exit {returncode}); log: {failed}\n"
-                              + _diagnosis(log_text, stderr))
-        missing = [name for name in outputs if not (scratch / name).exists()]
-        if missing:
-            raise LammpsError(f"LAMMPS run of {Path(deck).name} finished without writing {missing}")
-        for name, dest in outputs.items():
-            Path(dest).parent.mkdir(parents=True, exist_ok=True)
-            os.replace(scratch / name, dest)
-        tmp_log = log_path.with_name(log_path.name + ".tmp")
-        tmp_log.write_text(log_text)
-        os.replace(tmp_log, log_path)
-        return LammpsRun(log_path=log_path, log_text=log_text, outputs=dict(outputs))
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+            for name, src in links.items():
+                os.symlink(src, scratch / name)
+            cmd = command(Path(deck).resolve(), deck_vars, mpi_tasks, mpi)
+            env = dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1"))
+            proc = subprocess.Popen(cmd, cwd=scratch, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                    text=True, env=env)
+            try:
+                out, err = proc.communicate(timeout=timeout_s)
+                returncode, stderr = proc.returncode, out + err
+            except subprocess.TimeoutExpired as exc:
+                _stop(proc)
+                returncode, stderr = -9, f"timed out after {timeout_s} s: {exc}"
+            log_file = scratch / "log.lammps"
+            log_text = log_file.read_text(errors="replace") if log_file.exists() else ""
+            if returncode != 0 or "\nERROR" in "\n" + log_text:
+                failed.write_text(log_text + "\n--- stdout/stderr ---\n" + stderr)
+                raise LammpsError(f"LAMMPS run of {Path(deck).name} failed (exit {returncode}); log: {failed}\n"
+                                  + _diagnosis(log_text, stderr))
+            missing = [name for name in outputs if not (scratch / name).exists()]
+            if missing:
+                raise LammpsError(f"LAMMPS run of {Path(deck).name} finished without writing {missing}")
+            for name, dest in outputs.items():
+                Path(dest).parent.mkdir(parents=True, exist_ok=True)
+                os.replace(scratch / name, dest)
+            write_atomically(log_path, log_text)
+            failed.unlink(missing_ok=True)  # an earlier failure's log no longer describes this result
+            return LammpsRun(log_path=log_path, log_text=log_text, outputs=dict(outputs))
+        finally:
+            if proc is not None:
+                _stop(proc)
+            shutil.rmtree(scratch, ignore_errors=True)
 
 
 def write_atomically(path: str | Path, text: str) -> None:
