@@ -1,9 +1,8 @@
 """Random placement without overlap."""
 
-import time
-
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from floerheo import config, fsd, packing
 
@@ -31,11 +30,47 @@ def test_narrow_fsd_dilates_and_stays_overlap_free():
     assert packing.min_gap_m(p) >= 0.0
 
 
-def test_30000_floes_placed_in_under_a_minute():
+def _min_gap_m(p: packing.Packing) -> float:
+    """Smallest surface gap [m] for a large pack: an overlap of i and j needs a centre distance
+    below r_i + r_j <= 2 max(r_i, r_j), so each floe looks within twice its radius."""
+    tree = cKDTree(np.column_stack([p.x_m, p.y_m]), boxsize=p.box_side_m)
+    gap = np.inf
+    for i, near in enumerate(tree.query_ball_point(np.column_stack([p.x_m, p.y_m]), 2 * p.r_m)):
+        j = np.array([k for k in near if k != i], dtype=int)
+        if j.size:
+            d = np.column_stack([p.x_m[j] - p.x_m[i], p.y_m[j] - p.y_m[i]])
+            d -= p.box_side_m * np.round(d / p.box_side_m)
+            gap = min(gap, float(np.min(np.hypot(d[:, 0], d[:, 1]) - p.r_m[i] - p.r_m[j])))
+    return gap
+
+
+def test_30000_floes_placed_at_085_without_overlap():
     r = _radii(1500.0**2, alpha=2.0, beta=20.0)
     assert r.size > 30000
-    t0 = time.perf_counter()
     p = packing.place_floes(r, 0.85, np.random.default_rng(3))
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 60.0, f"placing {r.size} floes took {elapsed:.1f} s"
-    assert p.concentration > 0.8
+    assert p.concentration == pytest.approx(0.85) and p.dilations == 0
+    assert _min_gap_m(p) >= 0.0
+    assert np.all((p.x_m >= 0) & (p.x_m < p.box_side_m) & (p.y_m >= 0) & (p.y_m < p.box_side_m))
+
+
+def test_overlap_search_looks_at_a_bounded_number_of_floes(monkeypatch):
+    """Placement scales with N: a candidate is compared with the floes of its grid cells only,
+    as many (some 15) in a pack ten times larger, where a search over every placed
+    floe would compare with ten times more."""
+    found = []
+    original = packing._CellGrid.neighbours
+
+    def counting(self, x, y, r):
+        nb = original(self, x, y, r)
+        found.append(len(nb))
+        return nb
+
+    monkeypatch.setattr(packing._CellGrid, "neighbours", counting)
+    mean_compared = []
+    for area in (1500.0**2 / 100, 1500.0**2 / 10):
+        r = _radii(area, alpha=2.0, beta=20.0)
+        found.clear()
+        packing.place_floes(r, 0.85, np.random.default_rng(3))
+        mean_compared.append(np.mean(found))
+        assert np.mean(found) < 0.05 * r.size
+    assert mean_compared[1] < 1.5 * mean_compared[0], mean_compared
