@@ -1,17 +1,36 @@
 """fix floe/drag (lmp_plugins/): quadratic ice-ocean drag F = -pi r^2 rho_w C_dw |u| u."""
 
+import subprocess
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from floerheo import plugins
+from floerheo import lammps_run, plugins
 from floerheo.dumps import column, read_custom_dump
 
 from .conftest import DECKS, run_lmp
 
 RHO_W, C_DW = 1027.0, 5.0e-3
 
-pytestmark = pytest.mark.skipif(not plugins.drag_plugin_built(), reason="plugin not built: run `make plugins`")
+
+def _lammps_has_plugin_package() -> bool:
+    """Whether the wheel's LAMMPS was built with its PLUGIN package (without it, no plugin loads)."""
+    text = subprocess.run([lammps_run.lmp_executable(), "-h"], capture_output=True, text=True, timeout=120).stdout
+    packages = text.split("Installed packages:")[-1].split("List of individual style options")[0]
+    return "PLUGIN" in packages.split()
+
+
+@pytest.fixture(autouse=True, scope="module")
+def drag_plugin():
+    """A missing plugin is a failure (the workflow's version B needs it); a skip, explained,
+    only where the installed LAMMPS cannot load any plugin."""
+    if not _lammps_has_plugin_package():
+        pytest.skip("the installed LAMMPS lacks its PLUGIN package, so fix floe/drag can never load "
+                    "here: install the lammps wheel of envs/requirements.txt (version B runs need it)")
+    if not plugins.drag_plugin_built():
+        pytest.fail(f"the drag plugin is not built ({plugins.PLUGIN_DIR / 'floerheoplugin.so'} is missing): "
+                    "run `make plugins`")
 
 
 def _run(tmp_path, **variables):
