@@ -17,6 +17,7 @@ Numbers are read at full (float64) precision.
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -125,25 +126,37 @@ def _check_count(path: Path, what: str, found: int, expected: int | None) -> Non
 
 def read_dump(path: str | Path, expected_frames: int | None = None) -> list[DumpFrame]:
     """Frames of a LAMMPS text dump (`dump custom` or `dump local`), each checked against its
-    header's row count; ``expected_frames``: the number of frames the run wrote."""
+    header's row count; ``expected_frames``: the number of frames the run wrote. The file is
+    read one frame at a time (dumps can be large)."""
     path = Path(path)
-    lines = _lines(path)
-    frames, k = [], 0
-    while k < len(lines):
-        head = lines[k:k + 9]
-        if len(head) < 9 or head[0] != "ITEM: TIMESTEP" or not head[2].startswith("ITEM: NUMBER OF"):
-            raise TruncatedOutputError(path, f"no complete frame header at line {k + 1}")
-        step, n = int(head[1]), int(head[3])
-        columns = head[8].split()[2:]
-        rows = lines[k + 9:k + 9 + n]
-        if len(rows) < n:
-            raise TruncatedOutputError(path, f"frame at step {step} declares {n} rows, the file ends after {len(rows)}")
-        values = np.array(" ".join(rows).split(), dtype=float)
-        if values.size != n * len(columns):
-            raise TruncatedOutputError(path, f"frame at step {step}: a row does not hold {len(columns)} values")
-        bounds = np.array([[float(v) for v in ln.split()[:2]] for ln in head[5:8]])
-        frames.append(DumpFrame(step, bounds[:, 0], bounds[:, 1], columns, values.reshape(n, len(columns))))
-        k += 9 + n
+    frames, line_no = [], 0
+    with open(path) as fh:
+        while head := list(itertools.islice(fh, 9)):
+            if not head[-1].endswith("\n"):
+                raise TruncatedOutputError(path, "the last line is cut (no end of line)")
+            if len(head) < 9 or head[0].strip() != "ITEM: TIMESTEP" or not head[2].startswith("ITEM: NUMBER OF"):
+                raise TruncatedOutputError(path, f"no complete frame header at line {line_no + 1}")
+            try:
+                step, n = int(head[1]), int(head[3])
+            except ValueError:
+                raise TruncatedOutputError(path, f"no step or row count in the frame header at line "
+                                                 f"{line_no + 1}") from None
+            columns = head[8].split()[2:]
+            rows = list(itertools.islice(fh, n))
+            if rows and not rows[-1].endswith("\n"):
+                raise TruncatedOutputError(path, "the last line is cut (no end of line)")
+            if len(rows) < n:
+                raise TruncatedOutputError(path, f"frame at step {step} declares {n} rows, "
+                                                 f"the file ends after {len(rows)}")
+            try:
+                values = np.array(" ".join(rows).split(), dtype=float)
+            except ValueError as exc:
+                raise TruncatedOutputError(path, f"frame at step {step}: a value is not a number ({exc})") from None
+            if values.size != n * len(columns):
+                raise TruncatedOutputError(path, f"frame at step {step}: a row does not hold {len(columns)} values")
+            bounds = np.array([[float(v) for v in ln.split()[:2]] for ln in head[5:8]])
+            frames.append(DumpFrame(step, bounds[:, 0], bounds[:, 1], columns, values.reshape(n, len(columns))))
+            line_no += 9 + n
     _check_count(path, "frames", len(frames), expected_frames)
     return frames
 
@@ -248,7 +261,7 @@ def read_timeseries(path: str | Path, window_samples: Sequence[int] | None = Non
 
 def _check_windows(path: Path, ts: pd.DataFrame, window_samples: Sequence[int]) -> None:
     idx = _window_index_column(ts)
-    found = sorted(ts[idx].unique())
+    found = sorted(int(i) for i in ts[idx].unique())
     if found != list(range(len(window_samples))):
         raise TruncatedOutputError(path, f"holds the {idx} values {found}, the run wrote 0..{len(window_samples) - 1}")
     steps, index, phase = ts.step.to_numpy(), ts[idx].to_numpy(), ts.phase.to_numpy()
@@ -271,13 +284,16 @@ def read_chunk_profiles(path: str | Path, expected_frames: int | None = None) ->
         parts = line.split()
         if len(parts) == 3:  # frame header: step, number of chunks, total count
             if frames and len(frames[-1]) != n_chunks:
-                raise TruncatedOutputError(path, f"frame {len(frames)} holds {len(frames[-1])} of its {n_chunks} chunks")
+                break  # a frame cut short, followed by another: reported below
             n_chunks = int(parts[1])
             frames.append([])
-        elif len(parts) == 4 and frames:
-            frames[-1].append([float(p) for p in parts])
         else:
-            raise TruncatedOutputError(path, f"unexpected line {line!r}")
+            try:
+                if len(parts) != 4 or not frames:
+                    raise ValueError
+                frames[-1].append([float(p) for p in parts])  # chunk, coordinate, count, value
+            except ValueError:
+                raise TruncatedOutputError(path, f"unexpected line {line!r}") from None
     if frames and len(frames[-1]) != n_chunks:
         raise TruncatedOutputError(path, f"frame {len(frames)} holds {len(frames[-1])} of its {n_chunks} chunks")
     _check_count(path, "frames", len(frames), expected_frames)

@@ -144,6 +144,10 @@ def test_corrupted_rows_are_refused(tmp_path):
     dump.write_text(dump.read_text().replace(" 0.009751281166 ", " ", 1))  # a value lost mid-file
     with pytest.raises(TruncatedOutputError, match="a row does not hold 10 values"):
         dumps.read_frames(dump)
+    contacts = run / "contacts_1.dump"
+    contacts.write_text(contacts.read_text().replace("-7128.551976", "-7128.5\x0051976"))  # a NUL byte
+    with pytest.raises(TruncatedOutputError, match="contacts_1.dump: frame at step 20592: a value is not a number"):
+        dumps.read_contacts(contacts)
     ts = run / "timeseries.txt"
     ts.write_text(ts.read_text().replace("0.99924792", "0.999x4792"))
     with pytest.raises(TruncatedOutputError, match="timeseries.txt: a value is not a number"):
@@ -168,6 +172,11 @@ def test_truncated_cell_and_lees_edwards_outputs_are_refused(tmp_path):
     with pytest.raises(TruncatedOutputError, match="cell.json: not valid JSON"):
         dumps.check_run_dir(run)
     shutil.copy(DATA / "lees_edwards" / "cell.json", run / "cell.json")
+    prof = run / "profile_0.txt"
+    prof.write_text(prof.read_text().replace("0.198436", "0.19-8436"))
+    with pytest.raises(TruncatedOutputError, match="profile_0.txt: unexpected line '  1 0.05 9 0.19-8436'"):
+        dumps.check_run_dir(run)
+    shutil.copy(DATA / "lees_edwards" / "profile_0.txt", prof)
     _keep_lines(run / "profile_0.txt", -3)
     with pytest.raises(TruncatedOutputError, match="profile_0.txt: frame 20 holds 7 of its 10 chunks"):
         dumps.check_run_dir(run)
