@@ -61,35 +61,17 @@ def run_shear(cfg: dict, group: config.RunGroup, floes_csv, fsd_json, prepared_d
              inputs={"prepared.data": prepared_data}, mpi_tasks=mpi_tasks, mpi=mpi)
 
 
-def read_profile_blocks(path) -> np.ndarray:
-    """The deck's fix ave/chunk file (instantaneous profiles): array (frames, chunks, 4) of
-    chunk, x2/H (reduced coordinate), count, u1 [m/s]."""
-    rows, block = [], []
-    for line in Path(path).read_text().splitlines():
-        if line.startswith("#"):
-            continue
-        parts = line.split()
-        if len(parts) == 3:  # block header: step, number of chunks, total count
-            if block:
-                rows.append(block)
-            block = []
-        elif len(parts) == 4:  # chunk, coordinate (reduced), count, vx
-            block.append([float(p) for p in parts])
-    if block:
-        rows.append(block)
-    return np.array(rows)
-
-
-def read_profile(path) -> pd.DataFrame:
-    """Window-mean u1 per x2 bin (and its standard error) from the deck's profile file."""
-    arr = read_profile_blocks(path)
+def read_profile(path, expected_frames: int | None = None) -> pd.DataFrame:
+    """Window-mean u1 per x2 bin (and its standard error) from the deck's fix ave/chunk file
+    (instantaneous profiles, ``expected_frames`` of them: one per window sample of the time series)."""
+    arr = dumps.read_chunk_profiles(path, expected_frames)  # (frames, chunks: chunk, x2/H, count, vx)
     return pd.DataFrame({"x2_over_H": arr[0, :, 1], "u1_m_s": arr[:, :, 3].mean(axis=0),
                          "u1_se": arr[:, :, 3].std(axis=0, ddof=1) / np.sqrt(arr.shape[0]),
                          "n_samples": arr[:, :, 2].sum(axis=0)})
 
 
 def profile_rates_per_s(blocks: np.ndarray, height_m: float) -> np.ndarray:
-    """Slope du1/dx2 [1/s] of each instantaneous profile (read_profile_blocks), fitted
+    """Slope du1/dx2 [1/s] of each instantaneous profile (dumps.read_chunk_profiles), fitted
     over the cell's height ``height_m`` with each chunk weighted by its floe count."""
     x = blocks[0, :, 1] * height_m
     return np.array([np.polyfit(x, b[:, 3], 1, w=np.sqrt(np.maximum(b[:, 2], 0)))[0] for b in blocks])
@@ -98,8 +80,8 @@ def profile_rates_per_s(blocks: np.ndarray, height_m: float) -> np.ndarray:
 def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
     """steps.csv rows (one per target I) in the rheology.csv contract, and the profiles."""
     shear_dir = Path(shear_dir)
-    cell = json.loads((shear_dir / "cell.json").read_text())
-    ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
+    cell = dumps.read_cell(shear_dir / "cell.json")
+    ts = dumps.read_timeseries(shear_dir / "timeseries.txt", dumps.lees_edwards_counts(cell).window_samples)
     h, rho = cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"]
     targets = sorted(cfg["lees_edwards"]["inertial_numbers"])
     out, profiles = [], []
@@ -117,7 +99,7 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
         p_mean = p.mean()
         se_p = blocking.block_standard_error(p)
         mu_series = tau / p
-        layer_rates = profile_rates_per_s(read_profile_blocks(shear_dir / f"profile_{k}.txt"), w.L_x2_m.mean())
+        layer_rates = profile_rates_per_s(dumps.read_chunk_profiles(shear_dir / f"profile_{k}.txt", len(w)), w.L_x2_m.mean())
         row = {
             "theta_index": k, "theta_deg": np.nan, "inertial_number_target": I_target,
             "n_frames": len(w), "window_s": float(w.time_s.iloc[-1] - w.time_s.iloc[0]),
@@ -147,7 +129,7 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
         row.update(reduce.inertial_columns(reduce.lengths_of(fsd_info), rates, rho, p_mean, se_p, cfg))
         row.update(reduce.usability(row, -row["sigma_c_22_Pa"] / cell["pressure_target_Pa"], row["L_x2_m"], cfg))
         out.append(row)
-        prof = read_profile(shear_dir / f"profile_{k}.txt")
+        prof = read_profile(shear_dir / f"profile_{k}.txt", expected_frames=len(w))
         prof.insert(0, "gamma_dot_per_s", gdot)
         prof.insert(0, "theta_deg", np.nan)
         prof.insert(0, "theta_index", k)

@@ -26,7 +26,6 @@ Stresses are in Pa (2d stress divided by h).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -297,13 +296,14 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = 
     """Rows of steps.csv (one per theta step) and the velocity profiles of a run; ``version``
     "B" takes the drag into the momentum balance of the steady-state test."""
     shear_dir = Path(shear_dir)
-    cell = json.loads((shear_dir / "cell.json").read_text())
-    ts = dumps.read_timeseries(shear_dir / "timeseries.txt")
+    cell = dumps.read_cell(shear_dir / "cell.json")
+    counts = dumps.wall_counts(cell)
+    ts = dumps.read_timeseries(shear_dir / "timeseries.txt", counts.window_samples)
     out, profiles = [], []
     for k in range(int(cell["n_theta"])):
-        frames = dumps.read_frames(shear_dir / f"frames_{k}.dump")
+        frames = dumps.read_frames(shear_dir / f"frames_{k}.dump", counts.frames[k])
         contact_file = shear_dir / f"contacts_{k}.dump"
-        contacts = dumps.read_contacts(contact_file) if contact_file.exists() else None
+        contacts = dumps.read_contacts(contact_file, counts.frames[k]) if contact_file.exists() else None
         series, profile = frame_series(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"], version == "B")
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
         # Contact stress: from the contact frames when written, else the layer's summed stress/atom.
