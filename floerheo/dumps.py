@@ -12,7 +12,10 @@ counts of cell.json (``expected_*`` arguments, from :func:`wall_counts` or
 :func:`lees_edwards_counts`), and refuses with :class:`TruncatedOutputError`
 naming the file. :func:`check_run_dir` checks a whole run folder.
 
-Numbers are read at full (float64) precision.
+Numbers are read at full (float64) precision. The reduction reads the dumps here
+rather than through MDAnalysis, whose LAMMPS dump reader keeps positions in float32,
+does not read `dump local` (the contacts) and takes a frame cut short as a shorter
+trajectory; MDAnalysis stays the tool for exploring a run's floe frames by hand.
 """
 
 from __future__ import annotations
