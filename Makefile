@@ -62,6 +62,11 @@ bench-throughput: setup
 bench-shear-modes: setup
 	$(BIN)/python bench/shear_modes/run.py
 
+.PHONY: bench-replicas
+bench-replicas: setup
+	nice $(BIN)/python bench/replicas/run.py --kicks 3
+	$(BIN)/python bench/replicas/report.py
+
 # Second engine (Debian package liggghts 3.8.0; root installs it if missing). Not in CI.
 crosscheck: setup
 	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)

@@ -9,15 +9,17 @@ samples). ``mean_error`` estimates it as in Wolff (Comput. Phys. Commun. 156,
     the tail is negligible against the noise of the sum;
   - the bias of subtracting the series' own mean, which pulls every rho(t) down
     by about 2 tau_int / n, corrected by dividing by 1 - (2W + 1)/n;
-  - the estimate rests on about nu = 2 n / (2W + 1) degrees of freedom (the
-    variance of tau_int's estimate, Madras & Sokal, measured on AR(1) series):
-    the reported standard error is scaled by t_nu / z at 97.5 %, so that
-    +- 1.96 se is a 95 % interval also when the window holds few correlation times.
+  - the estimate rests on about nu = 2 n / (2W + 1) degrees of freedom (Madras &
+    Sokal's variance of tau_int's estimate gives n / (2W + 1); twice that gives
+    the coverage measured on AR(1) series, tests/test_blocking.py): the reported
+    standard error is scaled by t_nu / z at 97.5 %, so that +- 1.96 se is a 95 %
+    interval also when the window holds few correlation times.
 A window holding fewer than ``MIN_EFFECTIVE_SAMPLES`` effective samples
 n / (2 tau_int), or one whose autocorrelation has not decayed within a quarter of
 it (a drift, or a correlation time longer than the window allows), is not
-``reliable``: its standard error is a lower bound, and replicas (independent
-runs) are the way to its error. bench/replicas/README.md measures the coverage of
+``reliable``: its standard error is itself uncertain (a drift inflates it, an
+undetected correlation hides part of it), and replicas (independent runs) are
+the way to its error. bench/replicas/README.md measures the coverage of
 these errors against the scatter of replica runs.
 
 This replaces the plateau of the blocking curve (Flyvbjerg & Petersen, J. Chem.
