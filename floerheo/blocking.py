@@ -87,8 +87,11 @@ def mean_error(x, min_blocks: int = 4) -> MeanError:
     w = int(windows[decayed][0]) if decayed.any() else w_max
     # Anticorrelated samples (tau_int < 1/2) are not credited: no error below the naive one.
     tau_w = max(float(tau[w - 1]), 0.5)
-    se0 = np.sqrt(var * 2.0 * tau_w / n / (1.0 - (2 * w + 1) / n)) if 2 * w + 1 < n else np.inf
-    dof = 2.0 * n / (2 * w + 1)
+    if 2 * w + 1 < n:
+        se0 = np.sqrt(var * 2.0 * tau_w / n / (1.0 - (2 * w + 1) / n))
+        dof = 2.0 * n / (2 * w + 1)
+    else:  # a handful of samples: nothing to learn about their correlation
+        se0, dof, tau_w, decayed = np.sqrt(var / n), n - 1.0, 0.5, np.zeros(1, bool)
     scale = stats.t.ppf(0.975, max(dof, 1.0)) / stats.norm.ppf(0.975)
     return MeanError(float(se0 * scale), float(se0), tau_w, w, dof, n, bool(decayed.any()))
 

@@ -72,6 +72,9 @@ def test_drift_and_short_windows_are_not_reliable():
 
 def test_degenerate_series():
     assert np.isnan(blocking.block_standard_error([1.0]))
+    three = blocking.mean_error([1.0, 2.0, 4.0])  # the naive error, scaled by t with 2 degrees of freedom
+    assert_allclose(three.se, np.std([1.0, 2.0, 4.0], ddof=1) / np.sqrt(3) * 4.303 / 1.960, rtol=1e-3)
+    assert not three.reliable
     assert blocking.block_standard_error(np.full(50, 3.0)) == 0.0
     x = np.random.default_rng(5).normal(size=300)
     with_nan = np.concatenate([x, [np.nan, np.inf]])
