@@ -161,11 +161,12 @@ def findings(df: pd.DataFrame, traj: pd.DataFrame) -> list[str]:
     return [
         "## What this shows",
         "",
-        f"- The nudged runs are independent of the unperturbed one by the averaging window: their V_top increments",
-        f"  correlate with r = {r.mean():+.3f} on average (largest |r| {r.abs().max():.2f}; 1.0 at the start of the spin-up).",
+        "- The nudged runs are independent of the unperturbed one by the averaging window: their V_top increments",
+        f"  correlate with r = {r.mean():+.3f} on average (largest |r| {r.abs().max():.2f}; "
+        "1.0 at the start of the spin-up).",
         f"- Trajectory replicas, every quantity, window and version: before {_line(before)}; "
         f"after {_line(after)}.",
-        f"- Windows whose top-body series holds its own error (`blocking.mean_error(v_top).reliable`): {_line(rel)}"
+        f"- Windows whose top-body series holds its own error (`blocking.mean_error(v_top).reliable`): {_line(rel)}."
         if len(rel) else "- No window's top-body series held 10 effective samples.",
         f"- Windows that do not: {_line(unrel)}." if len(unrel) else "",
         f"- The quick level's 300 s window holds {_range(df, 300.0)} effective samples of V_top (median per point):",
@@ -196,7 +197,8 @@ def readme(everything: pd.DataFrame, z: pd.DataFrame) -> list[str]:
         "of wall time for the shear runs, one at a time, while other jobs shared the machine.",
         "",
         "**Set-up.** The default config's floe set alpha = 1.2, beta = 20 m (S_tot = 400^2 m^2, d_min = 6 m,",
-        f"{int(df.n_floes.min())}-{int(df.n_floes.max())} floes), p = 6 kPa, quick fidelity (stiffness number 800, dt = 0.02 t_c,",
+        f"{int(df.n_floes.min())}-{int(df.n_floes.max())} floes), p = 6 kPa, quick fidelity "
+        "(stiffness number 800, dt = 0.02 t_c,",
         "spin-up 100 s), theta 24, 27, 30 deg in one run, where this cell flows. Windows per theta step:",
         "300 s (the quick level's) on 4 packs, 150 s on 2 packs (versions A and B), 1200 s on 2 packs (B only: in A",
         "the top body accelerates without bound at these angles). Replicas:",
