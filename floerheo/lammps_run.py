@@ -54,8 +54,11 @@ def command(deck: str | Path, variables: dict, mpi_tasks: int = 1, mpi: str = "m
 # LAMMPS errors that have a known cause in floe runs, and what to do about them.
 _HINTS = {
     "Fix halt condition for fix-id guard": (
-        "the run went unstable (blow-up guard of the deck: a floe moved more than 0.1 d_min in one "
-        "step, or the kinetic energy is NaN): lower numerics.dt_safety, or check the contact stiffness"),
+        "the run went unstable (blow-up guard of the deck, inputs/include/guard.lmp; the halt value says "
+        "why: 1 a contact overlap beyond the limit the deck printed, in radii of the smallest floe; 2 the "
+        "kinetic energy grew more than 10-fold within 2 contact times (on step 0: it starts above 10x the "
+        "guard's floor); 4 NaN; sums: several): lower "
+        "numerics.dt_safety, check the contact stiffness, or a floe placed or moving far out of line"),
     "Lost atoms": "floes left the box: the integration blew up or a boundary is wrong; lower numerics.dt_safety",
     "Unrecognized fix style 'floe/drag'": "the drag plugin is not built or not found: run `make plugins`",
 }
