@@ -25,9 +25,49 @@ def shear_rates_per_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> list[float
     return [float(I * np.sqrt(pressure_Pa / rho) / d_a_m) for I in sorted(cfg["lees_edwards"]["inertial_numbers"])]
 
 
+# The height feedback (inputs/shear_lees_edwards.lmp) relaxes with tau_p = n t_i, t_i = d_a sqrt(rho / p)
+# the inertial time of the target rates (gamma_dot = I / t_i), and averages p_yy over tau_p / 30.
+# Measured (I = 0.1-0.2): with p_yy averaged over a fixed 200 steps, tau_p = 0.1-0.3 t_i ran away at
+# stiffness number 833 and at k_n = E h alike (not with dt x stiffness); with the tau_p / 30 average,
+# the rms of L_y through the window at k_n = E h, 600 Pa (81 discs) was 12 % at n = 0.1 (the pack
+# blew apart to phi ~ 0.5), 5 % at 0.3, 3 % at 1 and 1 % at 3, and 2.2 %, 1.4 %, 0.7 %, 0.3 % at
+# stiffness number 833 (257 floes, 6 kPa).
+PRESSURE_TIME_INERTIAL_MIN = 1.0
+# The highest rate's spin-up must last this many loop times, or its window starts before the
+# height has settled (sigma_22 then misses the target at high I).
+SPINUP_LOOP_TIMES_MIN = 1.0
+
+
+def pressure_time_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> float:
+    """tau_p of the height feedback: lees_edwards.pressure_time_inertial x d_a sqrt(rho / p) [s]."""
+    return cfg["lees_edwards"]["pressure_time_inertial"] * d_a_m * np.sqrt(cfg["floe"]["density_kg_m3"] / pressure_Pa)
+
+
+def preflight_problems(cfg: dict) -> list[str]:
+    """Settings of the rate-controlled mode whose pressure loop would not hold sigma_22, each with
+    the limit it breaks (empty for the wall mode)."""
+    if cfg.get("shear_mode") != "lees_edwards":
+        return []
+    le = cfg["lees_edwards"]
+    n, problems = le["pressure_time_inertial"], []
+    if n < PRESSURE_TIME_INERTIAL_MIN:
+        problems.append(f"lees_edwards.pressure_time_inertial = {n:g} is below {PRESSURE_TIME_INERTIAL_MIN:g}: "
+                        "the box-height feedback oscillates and runs away when it is faster than the floes "
+                        "can rearrange (inertial time d_a sqrt(rho/p))")
+    # Spin-up of the highest rate in loop times: (spinup_strain / I) t_i / (n t_i).
+    i_max = max(le["inertial_numbers"])
+    loops = le["spinup_strain"] / (i_max * n)
+    if loops < SPINUP_LOOP_TIMES_MIN * (1 - 1e-9):
+        problems.append(f"lees_edwards.spinup_strain = {le['spinup_strain']:g} lasts {loops:.2g} feedback times "
+                        f"at the highest inertial number {i_max:g} (at least {SPINUP_LOOP_TIMES_MIN:g} needed "
+                        f"for sigma_22 to settle): raise spinup_strain to >= "
+                        f"{SPINUP_LOOP_TIMES_MIN * i_max * n:.3g} or lower pressure_time_inertial")
+    return problems
+
+
 def output_names(cfg: dict) -> list[str]:
     n = len(cfg["lees_edwards"]["inertial_numbers"])
-    return ["timeseries.txt", "cell.json"] + [f"profile_{k}.txt" for k in range(n)]
+    return ["timeseries.txt", "cell.json", "window_means.txt"] + [f"profile_{k}.txt" for k in range(n)]
 
 
 def variables(cfg: dict, group: config.RunGroup, radii_m, d_a_m: float) -> dict:
@@ -42,7 +82,8 @@ def variables(cfg: dict, group: config.RunGroup, radii_m, d_a_m: float) -> dict:
         "n_rates": len(rates),
         "spinup_strain": le["spinup_strain"],
         "window_strain": le["window_strain"],
-        "pressure_time": le["pressure_time_s"],
+        "pressure_time_inertial": le["pressure_time_inertial"],
+        "d_inertial": d_a_m,
         "timeseries_per_window": out["timeseries_per_window"],
         "thermo_per_step": out["thermo_per_step"],
         "rho_w": oc["density_kg_m3"],
