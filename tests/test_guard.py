@@ -1,15 +1,19 @@
 """The blow-up guard of every deck (inputs/include/guard.lmp): injected instabilities stop the
 run with the reason, healthy runs at the demo's and at faithful stiffness do not trip it."""
 
+import json
 import re
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from numpy.testing import assert_allclose
 
-from floerheo import config, contact, lees_edwards, prepare, shear
+from floerheo import config, contact, lammps_data, lees_edwards, prepare, shear
 from floerheo.lammps_run import INPUTS_DIR, LammpsError, run_deck
+
+from .conftest import REPO
 
 # The demo's stiffness (stiffness number 833 at 6 kPa for the test config) and faithful k_n = E h.
 STIFFNESS = {"demo": 1e-3, "faithful": 1.0}
@@ -24,17 +28,16 @@ def _wall_variables(test_cfg, prepared_pack, stiffness_scale, **extra):
     return v
 
 
-def _run_wall(tmp_path, prepared_pack, variables):
-    return run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
-                    {"timeseries.txt": tmp_path / "timeseries.txt"}, tmp_path / "log.lammps",
-                    inputs={"prepared.data": prepared_pack / "prepared.data"})
-
-
-def _halt(exc, log_path):
-    """(step, reason code) of the guard's halt, and the guard's check interval in steps."""
+def _stopped_by_guard(deck, variables, tmp_path, data_path, output):
+    """Run ``deck`` on ``data_path``, which the guard must stop: (message, halt step, reason code,
+    check interval in steps); ``output`` must not be published."""
+    with pytest.raises(LammpsError) as exc:
+        run_deck(INPUTS_DIR / deck, {**variables, "data_in": "in.data"}, {output: tmp_path / output},
+                 tmp_path / "log.lammps", inputs={"in.data": data_path})
     step, code = map(int, HALT.search(str(exc.value)).groups())
-    n_guard = int(GUARD_LINE.search(log_path.read_text()).group(1))
-    return step, code, n_guard
+    n_guard = int(GUARD_LINE.search((tmp_path / "log.lammps.failed").read_text()).group(1))
+    assert "diagnosis: the run went unstable" in str(exc.value) and not (tmp_path / output).exists()
+    return str(exc.value), step, code, n_guard
 
 
 def test_healthy_demo_run_does_not_trip_and_states_the_guard(sheared_run, test_cfg):
@@ -55,17 +58,14 @@ def test_too_large_time_step_stops_the_wall_run_within_a_few_contact_times(tmp_p
     # dt = 0.6 t_c (pre-flight limit lifted): velocity Verlet on the contact springs is unstable.
     v = _wall_variables(test_cfg, prepared_pack, STIFFNESS[stiffness], dt_safety=0.6, dt_safety_max=10.0,
                         theta_start=20.0, n_theta=1)
-    with pytest.raises(LammpsError) as exc:
-        _run_wall(tmp_path, prepared_pack, v)
-    assert "diagnosis: the run went unstable" in str(exc.value)
-    step, code, n_guard = _halt(exc, tmp_path / "log.lammps.failed")
+    _, step, code, n_guard = _stopped_by_guard("shear_wall.lmp", v, tmp_path, prepared_pack / "prepared.data",
+                                               "timeseries.txt")
     assert code > 0
     # The pack starts at rest: the instability grows from the first contacts, and the guard halts it
     # within 60 contact times of the start (step 0; dt = 0.6 t_c: 100 steps), long before a
     # physical flow could change (inertial time ~ 100 t_c).
     print(f"{stiffness}: halted on step {step} (checks every {n_guard} steps) with reason {code}")
     assert step <= 60 / 0.6 and step % n_guard == 0
-    assert not (tmp_path / "timeseries.txt").exists()
 
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
@@ -107,7 +107,7 @@ def _kick_smallest_floe(data_in, data_out, speed_m_s):
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
 def test_a_floe_with_a_huge_velocity_stops_the_lees_edwards_run(tmp_path, test_cfg, prepared_pack, stiffness):
-    raw = config.yaml.safe_load((config.Path(__file__).parent.parent / ".test" / "lees_edwards.yaml").read_text())
+    raw = yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text())
     raw["numerics"]["stiffness_scale"] = STIFFNESS[stiffness]
     cfg = config.validate(raw)
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m.to_numpy()
@@ -115,29 +115,22 @@ def test_a_floe_with_a_huge_velocity_stops_the_lees_edwards_run(tmp_path, test_c
     # 100 m/s, ~40 sqrt(p/rho): its kinetic energy alone is ~75x the guard's floor. A dense pack
     # with restitution 0.5 absorbs it within the first 2 contact times, so the start is tested too.
     _kick_smallest_floe(prepared_pack / "prepared.data", tmp_path / "kicked.data", 100.0)
-    with pytest.raises(LammpsError) as exc:
-        run_deck(INPUTS_DIR / "shear_lees_edwards.lmp", {**v, "data_in": "kicked.data"},
-                 {"timeseries.txt": tmp_path / "timeseries.txt"}, tmp_path / "log.lammps",
-                 inputs={"kicked.data": tmp_path / "kicked.data"})
-    step, code, n_guard = _halt(exc, tmp_path / "log.lammps.failed")
+    message, step, code, n_guard = _stopped_by_guard("shear_lees_edwards.lmp", v, tmp_path, tmp_path / "kicked.data",
+                                                     "timeseries.txt")
     print(f"{stiffness}: halted on step {step} (checks every {n_guard} steps) with reason {code}")
     assert code & 2 and step == 0  # kinetic energy far above the floor, caught at the start
-    assert "kinetic energy grew" in str(exc.value)
+    assert "kinetic energy grew" in message
 
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
 def test_too_large_time_step_stops_the_preparation(tmp_path, test_cfg, prepared_pack, stiffness):
     cfg = {**test_cfg, "numerics": {**test_cfg["numerics"], "stiffness_scale": STIFFNESS[stiffness]}}
     floes = pd.read_csv(prepared_pack / "floes.csv")
-    info = config.json.loads((prepared_pack / "fsd.json").read_text())
-    prepare.lammps_data.write_floes_data(tmp_path / "floes.data", floes.x_m, floes.y_m, floes.r_m,
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    lammps_data.write_floes_data(tmp_path / "floes.data", floes.x_m, floes.y_m, floes.r_m,
                                          info["box_side_initial_m"], cfg["floe"]["density_kg_m3"])
     v = prepare.prepare_variables(cfg, floes.r_m, info["box_side_final_m"])
     v.update(dt_safety=0.6, dt_safety_max=10.0, pressure=6000.0)
-    with pytest.raises(LammpsError) as exc:
-        run_deck(INPUTS_DIR / "prepare.lmp", {**v, "data_in": "floes.data"},
-                 {"prepared.data": tmp_path / "prepared.data"}, tmp_path / "log.lammps",
-                 inputs={"floes.data": tmp_path / "floes.data"})
-    step, code, n_guard = _halt(exc, tmp_path / "log.lammps.failed")
+    _, step, code, n_guard = _stopped_by_guard("prepare.lmp", v, tmp_path, tmp_path / "floes.data", "prepared.data")
     print(f"{stiffness}: preparation halted on step {step} (checks every {n_guard} steps) with reason {code}")
-    assert code > 0 and not (tmp_path / "prepared.data").exists()
+    assert code > 0

@@ -139,18 +139,20 @@ def test_pressure_loop_holds_sigma22_at_faithful_stiffness_and_600_Pa(faithful_r
 
 def test_preflight_accepts_the_default_and_refuses_an_unstable_or_unsettled_loop():
     raw = yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text())
-    assert lees_edwards.preflight_problems(config.validate(raw)) == []
+    cfg = config.validate(raw)
+    assert lees_edwards.preflight_problems(cfg) == []
     default = copy.deepcopy(raw)
     default["lees_edwards"] = {}  # the schema's defaults: I up to 0.3, spin-up strain 1, tau_p = 3 t_i
     assert lees_edwards.preflight_problems(config.validate(default)) == []
-    fast = copy.deepcopy(raw)
+    # Bad settings set on a validated copy (the config validation itself refuses them too).
+    fast = copy.deepcopy(cfg)
     fast["lees_edwards"]["pressure_time_inertial"] = 0.5
-    (problem,) = lees_edwards.preflight_problems(config.validate(fast))
+    (problem,) = lees_edwards.preflight_problems(fast)
     assert problem.startswith("lees_edwards.pressure_time_inertial = 0.5 is below 1")
-    short = copy.deepcopy(raw)
+    short = copy.deepcopy(cfg)
     short["lees_edwards"].update(spinup_strain=0.3, inertial_numbers=[0.05, 0.3])
-    (problem,) = lees_edwards.preflight_problems(config.validate(short))
+    (problem,) = lees_edwards.preflight_problems(short)
     assert "lees_edwards.spinup_strain = 0.3 lasts 0.33 feedback times at the highest inertial number 0.3" in problem
     wall = copy.deepcopy(fast)
     wall["shear_mode"] = "wall"
-    assert lees_edwards.preflight_problems(config.validate(wall)) == []
+    assert lees_edwards.preflight_problems(wall) == []

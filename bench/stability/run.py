@@ -130,8 +130,11 @@ def write_report(rows):
     lines = ["# Stability of the shear cell", "",
              "Made by `make bench-stability` (`.venv/bin/python bench/stability/run.py`). The fast checks run with "
              "the tests: energy of a frictionless undamped disc gas over 1e5 steps, binary collisions for size "
-             "ratios 1:1 to 1:1000, the pre-flight refusal of dt > 0.2 t_c and the blow-up guard (a floe moving more "
-             "than 0.1 d_min in one step stops the run with that diagnosis).", "",
+             "ratios 1:1 to 1:1000, the pre-flight refusal of dt > 0.2 t_c and the blow-up guard "
+             "(`inputs/include/guard.lmp`: contact overlap and kinetic-energy growth every 2 contact times, "
+             "tests/test_guard.py). The rows below were measured with the former guard (a floe moving more than "
+             "0.1 d_min in one step); the `max_overlap_over_r` column shows where the present one stands: its "
+             "overlap limit is 0.52 of the smallest radius at stiffness number 800, 5 % at faithful stiffness.", "",
              "| " + " | ".join(cols) + " |", "| " + " | ".join("---" for _ in cols) + " |"]
     for r in rows:
         cells = []
