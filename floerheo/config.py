@@ -21,7 +21,7 @@ import jsonschema
 import numpy as np
 import yaml
 
-from . import contact, fidelity, preflight
+from . import contact, fidelity, lees_edwards, preflight  # lees_edwards: used at call time only
 
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "config.schema.json"
 
@@ -198,7 +198,7 @@ def validate(raw: dict) -> dict:
     if not problems:
         problems = _repeated_values(cfg) + _cross_checks(cfg)
     if not problems:
-        problems = contact.preflight_problems(cfg)
+        problems = contact.preflight_problems(cfg) + lees_edwards.preflight_problems(cfg)
     if not problems:
         problems = preflight.assess(cfg).problems
     if problems:

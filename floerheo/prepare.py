@@ -49,6 +49,7 @@ def prepare_variables(cfg: dict, radii_m, box_side_final_m: float) -> dict:
         "relax_max_chunks": prep["relax_max_chunks"],
         "speed_tol": prep["relax_speed_tol_m_s"],
         "pressure_tol": prep["relax_pressure_tol"] * min(cfg["sweep"]["pressure_Pa"]),
+        "pressure": min(cfg["sweep"]["pressure_Pa"]),  # the guard's speed and overlap scales
     }
 
 
