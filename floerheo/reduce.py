@@ -150,10 +150,23 @@ def expected_shear_stress(pressure_Pa: float, theta_deg: float, drag_shear_Pa: f
 
 
 def drift_free(series) -> bool:
-    """No drift: the window's two halves agree within twice their combined block error."""
-    a, b = np.array_split(np.asarray(series, dtype=float), 2)
-    err = np.hypot(blocking.block_standard_error(a, 4), blocking.block_standard_error(b, 4))
-    return bool(abs(a.mean() - b.mean()) <= 2 * err)
+    """No drift: the change of the series' mean between the window's two halves, measured as the
+    least-squares trend (slope x n/2 samples), is within twice its standard error.
+
+    The trend's error comes from the detrended residuals (their variance and integrated
+    autocorrelation time, blocking.mean_error): comparing the halves' own means instead would
+    let a drift inflate each half's error and hide itself."""
+    x = np.asarray(series, dtype=float)
+    x = x[np.isfinite(x)]
+    n = x.size
+    if n < 4:
+        return False  # too short to tell
+    t = np.arange(n) - (n - 1) / 2
+    slope, intercept = np.polyfit(t, x, 1)
+    resid = x - (slope * t + intercept)
+    # var(slope) = 2 tau_int var(resid) / sum(t^2); mean_error(resid).se^2 = 2 tau_int var(resid) / n.
+    se_slope = blocking.mean_error(resid).se * np.sqrt(n / np.sum(t**2))
+    return bool(abs(slope) <= 2 * se_slope) if np.isfinite(se_slope) else False
 
 
 def momentum_balanced(tau_Pa: float, tau_se: float, tau_expected_Pa: float, tolerance: float) -> bool:

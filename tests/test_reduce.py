@@ -7,7 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate
 
-from floerheo import reduce, stress
+from floerheo import blocking, reduce, stress
 from floerheo.dumps import Frame
 
 RHO, H_ICE = 920.0, 0.5
@@ -21,7 +21,9 @@ def cfg(test_cfg):
 
 
 def se8(x):
-    return np.std(x, ddof=1) / np.sqrt(len(x))
+    """The standard error the reduction must report for a window series (the estimator
+    itself is tested against known variances of the mean in tests/test_blocking.py)."""
+    return blocking.block_standard_error(np.asarray(x, float))
 
 
 # -- A column pack: frozen floes (type 1), layer floes (2), rigid top floes (3) -----------------
@@ -179,8 +181,17 @@ def test_creep_is_quasi_static(cfg):
 
 
 def test_accelerating_top_is_not_steady(cfg):
-    r = row(cfg, v_top=2.0 + 0.1 * np.arange(8))  # V_top drifts through the window
+    # V_top drifts through the window: 2.0 -> 2.62 m/s over 32 top-body samples (small noise on top).
+    series, win = window()
+    n = 32
+    v_top = 2.0 + 0.02 * np.arange(n) + 0.01 * np.tile(ALT, n // 8)
+    win = pd.DataFrame({"time_s": np.arange(n) * 2.5, "theta_deg": win.theta_deg.iloc[0], "v_top_m_s": v_top,
+                        "L_x2_m": 100.0})
+    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS)
     assert not r["steady"] and not r["quasi_static"] and r["usable"]
+    # The same samples without the drift are steady.
+    win["v_top_m_s"] = 2.0 + 0.01 * np.tile(ALT, n // 8)
+    assert reduce.window_row(series, series, win, CELL, cfg, LENGTHS)["steady"]
 
 
 def test_momentum_balance_out_of_tolerance_is_not_steady(cfg):
@@ -205,3 +216,23 @@ def test_too_few_floes_across_the_layer(cfg):
     series, win = window()
     r = reduce.window_row(series, series, win, CELL, cfg, {**LENGTHS, "truncated": 20.0})  # 50 m / 20 m = 2.5
     assert not r["enough_floes"] and not r["usable"] and r["unusable_reason"] == "too few floes across the layer"
+
+
+def test_drift_test_false_alarms_and_power():
+    """drift_free on AR(1) noise (a = 0.7, 64 samples): a stationary series is called drifting in
+    about 5 % of replicas (2 sigma; accepted 1-12 % over 400), and a trend of 3 noise standard
+    deviations over the window (11 effective samples) is caught in most (measured 81 %; > 70 %)."""
+    rng = np.random.default_rng(7)
+    n, a, reps = 64, 0.7, 400
+
+    def ar1():
+        e = rng.normal(size=n + 50)
+        x = np.zeros_like(e)
+        for k in range(1, e.size):
+            x[k] = a * x[k - 1] + e[k]
+        return x[50:] / np.sqrt(1 / (1 - a**2))   # unit variance
+
+    false_alarms = np.mean([not reduce.drift_free(ar1()) for _ in range(reps)])
+    caught = np.mean([not reduce.drift_free(ar1() + 3.0 * np.linspace(0, 1, n)) for _ in range(reps)])
+    assert 0.01 <= false_alarms <= 0.12, false_alarms
+    assert caught > 0.7, caught
