@@ -31,8 +31,10 @@ def shear_rates_per_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> list[float
 # stiffness number 833 and at k_n = E h alike (not with dt x stiffness); with the tau_p / 30 average,
 # the rms of L_y through the window at k_n = E h, 600 Pa (81 discs) was 12 % at n = 0.1 (the pack
 # blew apart to phi ~ 0.5), 5 % at 0.3, 3 % at 1 and 1 % at 3, and 2.2 %, 1.4 %, 0.7 %, 0.3 % at
-# stiffness number 833 (257 floes, 6 kPa).
-PRESSURE_TIME_INERTIAL_MIN = 1.0
+# stiffness number 833 (257 floes, 6 kPa). At n = 1 the same faithful cell, with its rates set
+# from the exact truncated d_a, ran away into a burst of kinetic energy (caught by the guard)
+# while n = 1.5, 2 and 3 held: the limit keeps a margin of 2 above that.
+PRESSURE_TIME_INERTIAL_MIN = 2.0
 # The highest rate's spin-up must last this many loop times, or its window starts before the
 # height has settled (sigma_22 then misses the target at high I).
 SPINUP_LOOP_TIMES_MIN = 1.0

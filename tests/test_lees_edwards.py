@@ -93,10 +93,10 @@ FAITHFUL = {
     "numerics": {"stiffness_scale": 1e-4, "neighbor": "bin"},
     "preparation": {"concentration_initial": 0.74, "concentration_final": 0.78, "compress_time_s": 40,
                     "relax_chunk_s": 10},
-    # The fastest loop the pre-flight check accepts (tau_p = t_i, a strain of I = 0.1 at the target
+    # The fastest loop the pre-flight check accepts (tau_p = 2 t_i, a strain of 2 I = 0.2 at the target
     # rate); spin-up of 3 loop times, window of 4.
     "lees_edwards": {"inertial_numbers": [0.1], "pressure_time_inertial": lees_edwards.PRESSURE_TIME_INERTIAL_MIN,
-                     "spinup_strain": 0.3, "window_strain": 0.4},
+                     "spinup_strain": 0.6, "window_strain": 0.8},
     "output": {"timeseries_per_window": 100},
 }
 
@@ -117,7 +117,7 @@ def test_pressure_loop_holds_sigma22_at_faithful_stiffness_and_600_Pa(faithful_r
     cfg, run = faithful_run
     cell = json.loads((run / "cell.json").read_text())
     assert cell["k_n_N_m"] == 5e9 * 0.5 and cell["pressure_target_Pa"] == 600.0
-    # The deck's loop time is the one the pre-flight check judged: 1 inertial time d sqrt(rho / p).
+    # The deck's loop time is the one the pre-flight check judged: 2 inertial times d sqrt(rho / p).
     assert_allclose(cell["tau_p_s"], lees_edwards.pressure_time_s(cfg, 600.0, cell["d_inertial_m"]), rtol=1e-9)
     means = _window_means(run)
     held = float(means["P_yy_Nm"][0] / 0.5 / 600.0)
@@ -147,9 +147,9 @@ def test_preflight_accepts_the_default_and_refuses_an_unstable_or_unsettled_loop
     assert lees_edwards.preflight_problems(config.validate(default)) == []
     # Bad settings set on a validated copy (the config validation itself refuses them too).
     fast = copy.deepcopy(cfg)
-    fast["lees_edwards"]["pressure_time_inertial"] = 0.5
+    fast["lees_edwards"]["pressure_time_inertial"] = 1.0
     (problem,) = lees_edwards.preflight_problems(fast)
-    assert problem.startswith("lees_edwards.pressure_time_inertial = 0.5 is below 1")
+    assert problem.startswith("lees_edwards.pressure_time_inertial = 1 is below 2")
     short = copy.deepcopy(cfg)
     short["lees_edwards"].update(spinup_strain=0.3, inertial_numbers=[0.05, 0.3])
     (problem,) = lees_edwards.preflight_problems(short)
