@@ -2,16 +2,19 @@
 #   snakemake --profile profiles/local                      (config/config.yaml, the small default)
 #   snakemake --profile profiles/local --configfile config/herman2022.yaml
 # Stages, one rule file each: floes -> prepare -> shear -> reduce -> fit -> figures.
+import os
+
 from snakemake.utils import min_version
 
 min_version("9.0")
 
 
-# The default config only when none is given: Snakemake would otherwise merge
-# the default's keys into a --configfile that leaves them out.
-if not config:
+# The default config unless a --configfile is given (Snakemake would otherwise merge
+# the default's keys into a --configfile that leaves them out); --config key=value
+# applies on top of either.
+if not workflow.overwrite_configfiles:
 
-    configfile: "config/config.yaml"
+    configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
 include: "rules/common.smk"
@@ -30,6 +33,7 @@ include: "rules/shear.smk"
 include: "rules/reduce.smk"
 include: "rules/fit.smk"
 include: "rules/figures.smk"
+include: "rules/provenance.smk"
 
 
 rule all:

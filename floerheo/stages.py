@@ -1,15 +1,19 @@
 """One function per workflow stage, taking file paths: what the Snakemake scripts
-(rules/scripts/) call, and what a user can call from Python without Snakemake."""
+(rules/scripts/) call, and what a user can call from Python without Snakemake.
+
+The workflow hands each function only the part of the config its stage reads
+(floerheo/dependencies.py); from Python, the whole validated config does as well."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 from pathlib import Path
 
 import pandas as pd
 
-from . import config, contact, figures, fit, lees_edwards, prepare, reduce, shear
+from . import config, figures, fit, prepare, provenance, shear_modes
 from .lammps_run import write_atomically
 
 log = logging.getLogger("floerheo")
@@ -28,30 +32,15 @@ def prepare_pack(cfg, floes_csv, fsd_json, data_out, lammps_log, mpi_tasks=1, mp
 
 
 def shear_output_names(cfg) -> list[str]:
-    return lees_edwards.output_names(cfg) if cfg["shear_mode"] == "lees_edwards" else shear.output_names(cfg)
+    return shear_modes.of(cfg).output_names(cfg)
 
 
 def shear_run(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_log, mpi_tasks=1, mpi="mpiexec"):
-    if cfg["shear_mode"] == "lees_edwards":
-        lees_edwards.run_shear(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
-    else:
-        shear.run_shear(cfg, group, floes_csv, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
+    shear_modes.of(cfg).run(cfg, group, floes_csv, fsd_json, prepared_data, out_dir, lammps_log, mpi_tasks, mpi)
 
 
 def reduce_group(cfg, group, shear_dir, fsd_json, steps_csv, profiles_csv):
-    info = json.loads(Path(fsd_json).read_text())
-    mode = lees_edwards if cfg["shear_mode"] == "lees_edwards" else reduce
-    steps, profiles = mode.reduce_run(shear_dir, info, cfg)
-    meta = {"shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m,
-            "pressure_target_Pa": group.pressure_Pa,
-            "version": group.version, "n_floes": info["n_floes"],
-            "d_a_m": info["d_a_closed_form_m"] or info["d_a_sample_m"], "d_a_sample_m": info["d_a_sample_m"],
-            "size_span": info["size_span"], "stiffness_scale": contact.stiffness_scale(cfg, group.pressure_Pa),
-            "stiffness_number": contact.stiffness_number(cfg, group.pressure_Pa),
-            "dt_safety": cfg["numerics"]["dt_safety"]}
-    for frame in (steps, profiles):
-        for k, (name, value) in enumerate(meta.items()):
-            frame.insert(k, name, value)
+    steps, profiles = shear_modes.reduce_group(cfg, group, shear_dir, fsd_json)
     write_atomically(steps_csv, steps.to_csv(index=False))
     write_atomically(profiles_csv, profiles.to_csv(index=False))
 
@@ -93,6 +82,10 @@ def group_from_wildcards(wildcards) -> config.RunGroup:
     return config.RunGroup.from_wildcards(wildcards.alpha, wildcards.beta, wildcards.p, wildcards.version)
 
 
+def write_provenance(cfg, provenance_json):
+    write_atomically(provenance_json, json.dumps(provenance.record(cfg), indent=2))
+
+
 def log_to(path):
     """Send floerheo's log messages of a rule to its log file."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -100,3 +93,15 @@ def log_to(path):
     handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
     log.addHandler(handler)
     log.setLevel(logging.INFO)
+
+
+@contextlib.contextmanager
+def logged(path):
+    """Run a stage with its messages in the rule's log file, and its failure too: the
+    exception (a LammpsError carries the LAMMPS error lines and diagnosis) with its traceback."""
+    log_to(path)
+    try:
+        yield
+    except BaseException:
+        log.exception("the stage failed")
+        raise

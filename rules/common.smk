@@ -1,5 +1,9 @@
-# Shared helpers: the validated configuration, the run groups and the paths.
+# Shared helpers: the validated configuration, the run groups, the paths, and what each
+# stage depends on (its config knobs as params, its code and decks as inputs).
+from pathlib import Path
+
 from floerheo import config as floerheo_config
+from floerheo import dependencies as floerheo_dependencies
 from floerheo import stages as floerheo_stages
 
 # Validation (and defaults from the JSON schema) before any job starts; a bad
@@ -10,12 +14,25 @@ GROUPS = floerheo_config.run_groups(CFG)
 VERSIONS = sorted(set(CFG["sweep"]["version"]))
 FLOE_SETS = sorted({g.floe_set for g in GROUPS})
 ENV = "../envs/environment.yaml"
+SCRIPTS = Path(workflow.basedir) / "rules" / "scripts"
 
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"
 FLOE_SET = "alpha~{alpha}/beta~{beta}"
 # Files one shear run writes (theta steps or target I are known from the config).
 SHEAR_OUTPUTS = [f"{RESULTS}/shear/{GROUP}/{name}" for name in floerheo_stages.shear_output_names(CFG)]
+
+
+def stage_config(stage):
+    """The config knobs a stage reads, one param per config section: a change of one
+    reruns the stage, and the dry run names the section that changed."""
+    return floerheo_dependencies.stage_config(CFG, stage)
+
+
+def stage_code(stage):
+    """The floerheo modules, decks and plugin of a stage and its script, as inputs. An
+    edit reruns the stage, a touch does not (Snakemake compares their checksums)."""
+    return floerheo_dependencies.code_files(CFG, stage) + [str(SCRIPTS / f"{stage}.py")]
 
 
 def reduced_steps():
@@ -29,9 +46,28 @@ def reduced_profiles():
 FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png", "gamma_dot_vs_fsd.png"]
 
 
-def final_outputs():
-    out = [f"{RESULTS}/rheology.csv"]
+def version_outputs():
+    out = []
     for version in VERSIONS:
         out += [f"{RESULTS}/version~{version}/mu_I_fit.json", f"{RESULTS}/version~{version}/phi_I_fit.json"]
         out += [f"{RESULTS}/version~{version}/{name}" for name in FIGURES]
     return out
+
+
+def intermediate_outputs():
+    """Every artifact before the table: floe sets, packs, shear runs, reduced groups."""
+    out = []
+    for floe_set in FLOE_SETS:
+        out += [f"{RESULTS}/floes/{floe_set}/floes.csv", f"{RESULTS}/floes/{floe_set}/fsd.json"]
+        out += [f"{RESULTS}/prepared/{floe_set}/prepared.data"]
+    shear_names = floerheo_stages.shear_output_names(CFG)
+    return out + [f"{RESULTS}/shear/{g.path}/{name}" for g in GROUPS for name in shear_names] + \
+        reduced_steps() + reduced_profiles()
+
+
+def final_outputs():
+    """The targets of the workflow. The intermediate artifacts are targets too: Snakemake
+    removes a job's outputs when it starts, so one killed mid-job leaves them missing,
+    and the next run recomputes them (and what follows) instead of taking the later
+    results as complete."""
+    return [f"{RESULTS}/rheology.csv", f"{RESULTS}/provenance.json"] + version_outputs() + intermediate_outputs()

@@ -5,6 +5,7 @@ rule figures:
         profiles=rules.collect.output.profiles,
         mu=rules.fit.output.mu,
         phi=rules.fit.output.phi,
+        code=stage_code("figures"),
     output:
         mu_I=f"{RESULTS}/version~{{version}}/mu_I.png",
         phi_I=f"{RESULTS}/version~{{version}}/phi_I.png",

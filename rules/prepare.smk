@@ -3,6 +3,9 @@ rule prepare:
     input:
         floes=rules.floes.output.floes,
         fsd=rules.floes.output.fsd,
+        code=stage_code("prepare"),
+    params:
+        **stage_config("prepare"),
     output:
         data=f"{RESULTS}/prepared/alpha~{{alpha}}/beta~{{beta}}/prepared.data",
         lammps_log=f"{RESULTS}/prepared/alpha~{{alpha}}/beta~{{beta}}/log.lammps",

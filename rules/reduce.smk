@@ -3,6 +3,9 @@ rule reduce:
     input:
         shear=SHEAR_OUTPUTS,
         fsd=rules.floes.output.fsd,
+        code=stage_code("reduce"),
+    params:
+        **stage_config("reduce"),
     output:
         steps=f"{RESULTS}/reduced/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/steps.csv",
         profiles=f"{RESULTS}/reduced/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/profiles.csv",
@@ -19,6 +22,7 @@ rule collect:
     input:
         steps=reduced_steps(),
         profiles=reduced_profiles(),
+        code=stage_code("collect"),
     output:
         rheology=f"{RESULTS}/rheology.csv",
         profiles=f"{RESULTS}/profiles.csv",

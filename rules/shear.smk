@@ -4,6 +4,9 @@ rule shear:
         floes=rules.floes.output.floes,
         fsd=rules.floes.output.fsd,
         data=rules.prepare.output.data,
+        code=stage_code("shear"),
+    params:
+        **stage_config("shear"),
     output:
         SHEAR_OUTPUTS,
     log:

@@ -1,9 +1,16 @@
-"""The Snakemake workflow end to end on the smallest config, plus its dry runs and lint."""
+"""The Snakemake workflow end to end on the smallest config; what reruns after an edit
+(dry runs on top of one real run); crash safety after kill -9; dry runs and lint."""
 
+import contextlib
+import hashlib
 import json
 import os
+import re
+import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -12,24 +19,26 @@ import pytest
 from .conftest import REPO
 
 SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
-RHEOLOGY_COLUMNS = ["alpha", "beta", "pressure_target_Pa", "version", "theta_deg", "n_floes", "d_a_m", "d_a_sample_m",
+RHEOLOGY_COLUMNS = ["alpha", "beta", "pressure_target_Pa", "version", "theta_deg", "n_floes", "d_a_sample_m",
                     "gamma_dot_per_s", "v_top_mean", "v_top_var", "p_c_Pa", "tau_c_Pa", "mu", "mu_t",
-                    "inertial_number", "phi", "quasi_static", "mu_se", "inertial_number_se"]
+                    "inertial_number", "phi", "quasi_static", "mu_se", "inertial_number_se",
+                    "spinup_s", "window_configured_s", "fsd_seed"]
 FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png"]
+# What a checkout needs to run the workflow (a copy is edited by the tests below).
+WORKFLOW_FILES = ["Snakefile", "rules", "floerheo", "inputs", "profiles", "config", ".test", "envs"]
+GROUP = Path("alpha~1.5") / "beta~10"
 
 
-def _snakemake(workdir, *args):
-    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir), *args]
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+def _snakemake(workdir, *args, repo=REPO, popen=False):
+    cmd = [SNAKEMAKE, "-s", str(repo / "Snakefile"), "--directory", str(workdir), *args]
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}", PYTHONPATH=str(repo))
+    if popen:  # its own process group, to be killed as a scheduler would
+        return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
+                                start_new_session=True)
     return subprocess.run(cmd, capture_output=True, text=True, env=env)
 
 
-def _run_and_check_contract(tmp_path, config_file: str, name: str, n_rows: int):
-    """Run a .test config through the local profile; check the output contract; return results dir and table."""
-    proc = _snakemake(tmp_path, "--profile", str(REPO / "profiles" / "local"),
-                      "--configfile", str(REPO / ".test" / config_file))
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
-    results = tmp_path / "results" / name
+def _check_contract(results: Path, n_rows: int) -> pd.DataFrame:
     df = pd.read_csv(results / "rheology.csv")
     assert set(RHEOLOGY_COLUMNS) <= set(df.columns)
     assert len(df) == n_rows
@@ -39,34 +48,249 @@ def _run_and_check_contract(tmp_path, config_file: str, name: str, n_rows: int):
         assert {"status", "n_points"} <= set(mu) and {"linear", "tanh"} <= set(phi)
         for figure in FIGURES:
             assert (results / f"version~{version}" / figure).stat().st_size > 10_000
-    return results, df
+    return df
+
+
+def _job_counts(stdout: str) -> dict:
+    """Jobs of a dry run by rule ({} for "Nothing to be done")."""
+    counts = {}
+    for line in stdout.split("Job stats:")[-1].splitlines() if "Job stats:" in stdout else []:
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] != "total":
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+# Everything after the shear runs of the .test config (2 run groups, 2 versions).
+AFTER_SHEAR = {"reduce": 2, "collect": 1, "fit": 2, "figures": 2, "provenance": 1, "all": 1}
+
+
+class Checkout:
+    """A copy of the workflow with one finished run of the .test config in it."""
+
+    def __init__(self, root: Path):
+        self.repo, self.work = root / "repo", root / "work"
+        self.results = self.work / "results" / "test"
+        self.config = self.repo / ".test" / "config.yaml"
+
+    def run(self, *args, config=None):
+        return _snakemake(self.work, "--profile", str(self.repo / "profiles" / "local"), "--configfile",
+                          str(config or self.config), *args, repo=self.repo)
+
+    def dry_run(self, config=None) -> dict:
+        proc = self.run("-n", config=config)
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+        return _job_counts(proc.stdout)
+
+    def edited_config(self, old: str, new: str) -> Path:
+        text = self.config.read_text()
+        assert old in text
+        path = self.work / f"edited_{hashlib.md5(new.encode()).hexdigest()[:8]}.yaml"
+        path.write_text(text.replace(old, new))
+        return path
+
+
+@pytest.fixture(scope="module")
+def checkout(tmp_path_factory):
+    co = Checkout(tmp_path_factory.mktemp("workflow"))
+    co.repo.mkdir()
+    for name in WORKFLOW_FILES:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, co.repo / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, co.repo / name)
+    co.work.mkdir()
+    proc = co.run()
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
+    return co
 
 
 @pytest.mark.workflow
-def test_smallest_config_end_to_end(tmp_path):
-    results, df = _run_and_check_contract(tmp_path, "config.yaml", "test", 2 * 3)  # versions A, B x 3 theta steps
+def test_smallest_config_end_to_end(checkout):
+    results = checkout.results
+    df = _check_contract(results, 2 * 3)  # versions A, B x 3 theta steps
     assert set(df.shear_mode) == {"wall"}
+    # Every row says how it was made: configured spin-up, window and the FSD seed.
+    assert (df.spinup_s == 20).all() and (df.window_configured_s == 40).all() and (df.fsd_seed == 20220101).all()
     # One LAMMPS log kept per LAMMPS run; version B ran the drag fix, version A did not.
-    shear = results / "shear" / "alpha~1.5" / "beta~10" / "p~6000"
+    shear = results / "shear" / GROUP / "p~6000"
     assert "fix ocean_drag mobile floe/drag" in (shear / "version~B" / "log.lammps").read_text()
     assert "floe/drag" not in (shear / "version~A" / "log.lammps").read_text().split("read_data")[1]
-    assert (results / "prepared" / "alpha~1.5" / "beta~10" / "log.lammps").exists()
+    assert (results / "prepared" / GROUP / "log.lammps").exists()
+    provenance = json.loads((results / "provenance.json").read_text())
+    assert provenance["config"]["shear"]["window_s"] == 40 and provenance["config"]["name"] == "test"
+    assert provenance["lammps"]["wheel"] == "2025.7.22.4.0"
+    assert provenance["plugin"]["sha256"] and provenance["packages"]["snakemake"]
+    assert checkout.dry_run() == {}  # finished: nothing to rerun
+
+
+@pytest.mark.workflow
+def test_window_edit_reruns_shear_and_descendants_only(checkout):
+    counts = checkout.dry_run(checkout.edited_config("window_s: 40", "window_s: 50"))
+    assert counts == {"shear": 2, **AFTER_SHEAR}
+
+
+@pytest.mark.workflow
+def test_fsd_seed_edit_reruns_everything_from_the_floes(checkout):
+    counts = checkout.dry_run(checkout.edited_config("d_min_m: 5.0", "d_min_m: 5.0\n  seed: 7"))
+    assert counts == {"floes": 1, "prepare": 1, "shear": 2, **AFTER_SHEAR}
+
+
+@pytest.mark.workflow
+def test_prepare_depends_on_the_smallest_pressure_only(checkout):
+    # A larger pressure adds run groups on the same pack; a smaller one changes the pack.
+    larger = checkout.edited_config("pressure_Pa: [6000]", "pressure_Pa: [6000, 9000]")
+    assert checkout.dry_run(larger) == {"shear": 2, **AFTER_SHEAR, "reduce": 2}
+    smaller = checkout.edited_config("pressure_Pa: [6000]", "pressure_Pa: [3000, 6000]")
+    assert checkout.dry_run(smaller) == {"prepare": 1, "shear": 4, **AFTER_SHEAR, "reduce": 4}
+
+
+@pytest.mark.workflow
+def test_a_fit_knob_reruns_the_fits_only(checkout):
+    counts = checkout.dry_run(checkout.edited_config("name: test", "name: test\nfit:\n  include_quasi_static: true"))
+    assert counts == {"fit": 2, "figures": 2, "provenance": 1, "all": 1}
+
+
+@contextlib.contextmanager
+def _edited(path: Path):
+    """``path`` with a comment line appended, restored afterwards (same text, newer time)."""
+    text = path.read_text()
+    path.write_text(text + "\n# edited\n")
+    try:
+        yield
+    finally:
+        path.write_text(text)
+
+
+@pytest.mark.workflow
+def test_deck_edits_rerun_the_rules_that_read_them(checkout):
+    decks = checkout.repo / "inputs"
+    with _edited(decks / "shear_wall.lmp"):  # the shear runs and what follows them
+        assert checkout.dry_run() == {"shear": 2, **AFTER_SHEAR}
+    with _edited(decks / "include" / "timestep.lmp"):  # read by both decks: preparation too, not the floes
+        assert checkout.dry_run() == {"prepare": 1, "shear": 2, **AFTER_SHEAR}
+    with _edited(decks / "shear_lees_edwards.lmp"):  # not read by a wall run
+        assert checkout.dry_run() == {}
+
+
+@pytest.mark.workflow
+def test_code_edits_rerun_their_stage_and_a_touch_reruns_nothing(checkout):
+    package = checkout.repo / "floerheo"
+    with _edited(package / "reduce.py"):
+        assert checkout.dry_run() == AFTER_SHEAR
+    with _edited(package / "fit.py"):
+        assert checkout.dry_run() == {"fit": 2, "figures": 2, "provenance": 1, "all": 1}
+    with _edited(checkout.repo / "rules" / "scripts" / "shear.py"):
+        assert checkout.dry_run() == {"shear": 2, **AFTER_SHEAR}
+    # Touching files (a checkout, a copy) changes no result: nothing reruns.
+    later = time.time() + 5
+    for path in [*package.glob("*.py"), *(checkout.repo / "rules" / "scripts").glob("*.py"),
+                 *(checkout.repo / "inputs").rglob("*.lmp"), package / "lammps_plugins" / "floerheoplugin.so"]:
+        os.utime(path, (later, later))
+    assert checkout.dry_run() == {}
+
+
+def _started(stdout: str, rule: str) -> bool:
+    return re.search(rf"^(local)?rule {rule}:", stdout, re.M) is not None
+
+
+def _kill_during(checkout, rule: str, delay_s: float, *args):
+    """Start the workflow, kill -9 its whole process group ``delay_s`` after ``rule`` starts."""
+    proc = _snakemake(checkout.work, "--profile", str(checkout.repo / "profiles" / "local"), "--configfile",
+                      str(checkout.config), *args, repo=checkout.repo, popen=True)
+    for line in proc.stdout:
+        if _started(line, rule):
+            time.sleep(delay_s)
+            os.killpg(proc.pid, signal.SIGKILL)
+            break
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the workflow ended before it could be killed"
+    assert any((checkout.work / ".snakemake" / "incomplete").iterdir()), "no job was running"
+    assert _snakemake(checkout.work, "--unlock", repo=checkout.repo).returncode == 0
+
+
+def _snapshot(results: Path) -> dict:
+    """The result files (not the logs, not provenance.json, not hidden scratch: a LAMMPS run
+    killed with -9 cannot remove its scratch folder)."""
+    files = (p for p in sorted(results.rglob("*")) if p.is_file() and p.name != "provenance.json"
+             and p.suffix in (".csv", ".json", ".data", ".dump", ".txt"))
+    return {p.relative_to(results): p.read_bytes() for p in files
+            if not any(part.startswith(".") for part in p.relative_to(results).parts)}
+
+
+@pytest.mark.workflow
+def test_kill_during_reduce_then_rerun_gives_the_same_result(checkout):
+    before = _snapshot(checkout.results)
+    _kill_during(checkout, "reduce", 0.5, "--forcerun", "reduce")
+    proc = checkout.run()
+    assert proc.returncode == 0 and _started(proc.stderr, "reduce"), proc.stderr[-3000:]
+    assert _snapshot(checkout.results) == before  # reduced/ complete again, the table unchanged
+    assert checkout.dry_run() == {}
+
+
+@pytest.mark.workflow
+def test_kill_during_prepare_then_rerun_gives_the_same_result(checkout):
+    before = _snapshot(checkout.results)
+    _kill_during(checkout, "prepare", 2.0, "--forcerun", "prepare")
+    after_kill = _snapshot(checkout.results)
+    # The pack being remade is missing, never partial; the runs made from it are untouched.
+    assert Path("prepared") / GROUP / "prepared.data" not in after_kill
+    assert all(after_kill[path] == before[path] for path in after_kill)
+    proc = checkout.run()
+    assert proc.returncode == 0 and _started(proc.stderr, "prepare"), proc.stderr[-3000:]
+    assert _snapshot(checkout.results) == before  # bit-identical pack, runs and table
+    assert checkout.dry_run() == {}
+
+
+@pytest.mark.workflow
+def test_failing_rerun_of_prepare_touches_no_finished_result(checkout):
+    before = _snapshot(checkout.results)
+    failing = checkout.edited_config("relax_chunk_s: 10", "relax_chunk_s: 10\n  relax_max_chunks: 1\n"
+                                     "  relax_speed_tol_m_s: 1.0e-12")
+    proc = checkout.run(config=failing)
+    assert proc.returncode != 0
+    log = (checkout.results / "logs" / "prepare" / "alpha~1.5" / "beta~10.log").read_text()
+    assert "LammpsError" in log and "pack not relaxed after 1 chunks" in log  # the failure, in the rule's log
+    after = _snapshot(checkout.results)
+    assert set(before) - set(after) == {Path("prepared") / GROUP / "prepared.data"}  # removed, not kept as done
+    assert all(after[path] == before[path] for path in after)  # the shear runs and the table are untouched
+    # The next run, with either config, remakes the pack and what follows it.
+    assert checkout.dry_run(failing) == checkout.dry_run() == {"prepare": 1, "shear": 2, **AFTER_SHEAR}
 
 
 @pytest.mark.workflow
 def test_lees_edwards_mode_end_to_end(tmp_path):
-    # versions A and B x 2 target inertial numbers
-    results, df = _run_and_check_contract(tmp_path, "lees_edwards.yaml", "test_lees_edwards", 2 * 2)
+    proc = _snakemake(tmp_path, "--profile", str(REPO / "profiles" / "local"),
+                      "--configfile", str(REPO / ".test" / "lees_edwards.yaml"))
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
+    results = tmp_path / "results" / "test_lees_edwards"
+    df = _check_contract(results, 2 * 2)  # versions A and B x 2 target inertial numbers
     assert set(df.shear_mode) == {"lees_edwards"}
-    log_b = (results / "shear" / "alpha~1.5" / "beta~10" / "p~6000" / "version~B" / "log.lammps").read_text()
+    # Spin-up and window are strains (1.0 each): their time is strain / gamma_dot.
+    assert (abs(df.spinup_s * df.gamma_dot_per_s - 1.0) < 1e-9).all()
+    log_b = (results / "shear" / GROUP / "p~6000" / "version~B" / "log.lammps").read_text()
     assert "floe/drag rho_w 1027.0 cdw 0.005 shear" in log_b  # ocean moving with the mean shear
+
+
+def test_config_values_on_top_of_the_default_config(tmp_path):
+    proc = _snakemake(tmp_path, "-n", "--config", "name=other")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert _job_counts(proc.stdout)["shear"] == 8  # the default sweep, under another name
+    assert "results/other/rheology.csv" in proc.stdout
+
+
+def test_an_empty_configfile_is_refused(tmp_path):
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("{}\n")
+    proc = _snakemake(tmp_path, "-n", "--configfile", str(empty))
+    assert proc.returncode != 0 and "'name' is a required property" in proc.stdout + proc.stderr
 
 
 def test_herman2022_dry_run_lists_252_run_groups(tmp_path):
     proc = _snakemake(tmp_path, "-n", "--configfile", str(REPO / "config" / "herman2022.yaml"))
     assert proc.returncode == 0, proc.stderr[-3000:]
-    counts = {line.split()[0]: int(line.split()[1]) for line in proc.stdout.splitlines()
-              if len(line.split()) == 2 and line.split()[1].isdigit()}
+    counts = _job_counts(proc.stdout)
     assert counts["shear"] == 252 and counts["reduce"] == 252 and counts["floes"] == 42
 
 

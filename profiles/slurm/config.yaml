@@ -5,6 +5,8 @@ executor: slurm
 jobs: 100
 latency-wait: 60
 rerun-incomplete: true
+# As profiles/local: a rule script is an input compared by checksum, not by its time.
+rerun-triggers: [mtime, params, input, software-env]
 default-resources:
   slurm_partition: "compute"
   runtime: 60

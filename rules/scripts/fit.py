@@ -1,5 +1,6 @@
-from floerheo import config, stages
+from floerheo import stages
 
-stages.log_to(snakemake.log[0])
-cfg = config.validate(snakemake.config)
-stages.fits(cfg, snakemake.input.rheology, snakemake.wildcards.version, snakemake.output.mu, snakemake.output.phi)
+cfg = dict(snakemake.params.items())  # the knobs this stage reads
+with stages.logged(snakemake.log[0]):
+    stages.fits(cfg, snakemake.input.rheology, snakemake.wildcards.version, snakemake.output.mu,
+                snakemake.output.phi)

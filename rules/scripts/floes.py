@@ -1,5 +1,6 @@
-from floerheo import config, stages
+from floerheo import stages
 
-stages.log_to(snakemake.log[0])
-cfg = config.validate(snakemake.config)
-stages.floes(cfg, snakemake.wildcards.alpha, snakemake.wildcards.beta, snakemake.output.floes, snakemake.output.fsd)
+cfg = dict(snakemake.params.items())  # the knobs this stage reads
+with stages.logged(snakemake.log[0]):
+    stages.floes(cfg, snakemake.wildcards.alpha, snakemake.wildcards.beta,
+                 snakemake.output.floes, snakemake.output.fsd)

@@ -1,6 +1,6 @@
-from floerheo import config, stages
+from floerheo import stages
 
-stages.log_to(snakemake.log[0])
-cfg = config.validate(snakemake.config)
-stages.prepare_pack(cfg, snakemake.input.floes, snakemake.input.fsd, snakemake.output.data,
-                    snakemake.output.lammps_log, snakemake.resources.tasks, snakemake.resources.mpi)
+cfg = dict(snakemake.params.items())  # the knobs this stage reads
+with stages.logged(snakemake.log[0]):
+    stages.prepare_pack(cfg, snakemake.input.floes, snakemake.input.fsd, snakemake.output.data,
+                        snakemake.output.lammps_log, snakemake.resources.tasks, snakemake.resources.mpi)

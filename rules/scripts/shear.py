@@ -1,9 +1,9 @@
 from pathlib import Path
 
-from floerheo import config, stages
+from floerheo import stages
 
-stages.log_to(snakemake.log.rule)
-cfg = config.validate(snakemake.config)
-stages.shear_run(cfg, stages.group_from_wildcards(snakemake.wildcards), snakemake.input.floes, snakemake.input.fsd,
-                 snakemake.input.data, Path(snakemake.output[0]).parent, snakemake.log.lammps,
-                 snakemake.resources.tasks, snakemake.resources.mpi)
+cfg = dict(snakemake.params.items())  # the knobs this stage reads
+with stages.logged(snakemake.log.rule):
+    stages.shear_run(cfg, stages.group_from_wildcards(snakemake.wildcards), snakemake.input.floes,
+                     snakemake.input.fsd, snakemake.input.data, Path(snakemake.output[0]).parent, snakemake.log.lammps,
+                     snakemake.resources.tasks, snakemake.resources.mpi)
