@@ -9,10 +9,15 @@
 #   R4 preparation: 0.80 -> 0.85 instead of 0.85 -> 0.90 (the smaller, narrower sets jam below 0.90)
 #   R5 theta 0 -> 33 deg by 3 deg instead of 0 -> 24 by 1.5 deg: coarser, and extended past
 #      24 deg because these small packs creep up to ~22 deg, so that their flowing branch
-#      (the part mu(I) is fitted to) is sampled
+#      is sampled
+# Beyond the published experiment, the same packs are also sheared at imposed rates
+# (Lees-Edwards, target I = 0.05 to 1): the stress-controlled cell, stepped up in theta,
+# creeps and then accelerates with few steady flowing steps, while the rate-controlled cell
+# flows steadily at every I, so the fitted mu(I) rests on both modes' steady points.
 name: default
 fidelity: quick
-description: small default sweep (2 alpha x 2 beta x 1 pressure x versions A and B)
+description: small default sweep (2 alpha x 2 beta x 1 pressure x versions A and B, wall and Lees-Edwards)
+shear_mode: [wall, lees_edwards]
 sweep:
   alpha: [1.2, 1.8]
   beta_m: [20, 30]
@@ -34,3 +39,10 @@ shear:
   theta_step_deg: 3
 output:
   frames_per_window: 30
+lees_edwards:
+  inertial_numbers: [0.05, 0.15, 0.4, 1.0]
+  # Height feedback at 2 inertial times (the fastest the pre-flight check allows), so that a
+  # spin-up of strain 2 lasts one feedback time at I = 1.
+  pressure_time_inertial: 2.0
+  spinup_strain: 2.0
+  window_strain: 2.0

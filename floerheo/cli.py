@@ -28,8 +28,16 @@ def _validate(args) -> int:
         print(exc, file=sys.stderr)
         return 2
     groups = config.run_groups(cfg)
+    print(f"{args.config}: valid; results in results/{cfg['name']}/")
+    for mode in config.shear_modes(cfg):
+        _summary(config.for_mode(cfg, mode), len(groups))
+    return 0
+
+
+def _summary(cfg: dict, n_groups: int) -> None:
+    """What the runs of one shear mode step through and cost."""
     est = preflight.assess(cfg)
-    print(f"{args.config}: valid; {_steps_line(cfg, len(groups))}; results in results/{cfg['name']}/")
+    print(f"{cfg['shear_mode']}: {_steps_line(cfg, n_groups)}")
     sets = est.floe_sets
     print(f"{len(sets)} floe sets: {min(s.n_floes for s in sets)} to {max(s.n_floes for s in sets)} floes, "
           f"{min(s.floes_across_layer for s in sets):.1f} to {max(s.floes_across_layer for s in sets):.1f} floes of "
@@ -47,7 +55,6 @@ def _validate(args) -> int:
           f"p = {longest.pressure_Pa:g} Pa){frames}")
     for note in est.notes:
         print(f"warning: {note}: its rows will be flagged unusable")
-    return 0
 
 
 def main(argv=None) -> int:

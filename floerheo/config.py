@@ -123,6 +123,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if error.validator in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "enum"):
         why = f" ({error.schema['limit']})" if "limit" in error.schema else ""
         return f"{field} = {error.instance!r} is outside the allowed range {_allowed(error.schema)}{why}"
+    if error.validator == "oneOf":
+        return f"{field} = {error.instance!r} takes none of the allowed forms: {error.schema.get('description', '')}"
     if error.validator == "pattern":
         return f"{field} = {error.instance!r}: {error.schema.get('description', error.message)}"
     if error.validator == "type" and error.validator_value == "integer" and isinstance(error.instance, float):
@@ -197,10 +199,11 @@ def validate(raw: dict) -> dict:
     problems = _non_finite(raw) + [_describe(e) for e in errors]
     if not problems:
         problems = _repeated_values(cfg) + _cross_checks(cfg)
+    views = [for_mode(cfg, mode) for mode in shear_modes(cfg)]
     if not problems:
-        problems = contact.preflight_problems(cfg) + lees_edwards.preflight_problems(cfg)
+        problems = contact.preflight_problems(cfg) + [p for v in views for p in lees_edwards.preflight_problems(v)]
     if not problems:
-        problems = preflight.assess(cfg).problems
+        problems = list(dict.fromkeys(p for v in views for p in preflight.assess(v).problems))
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     return cfg
@@ -209,6 +212,19 @@ def validate(raw: dict) -> dict:
 def load(path: str | Path) -> dict:
     """The validated configuration of a YAML file (ConfigError for any problem, the file's included)."""
     return validate(read_yaml(path))
+
+
+def shear_modes(cfg: dict) -> list[str]:
+    """The shear modes a validated config runs (``shear_mode``: one name or a list)."""
+    mode = cfg["shear_mode"]
+    return [mode] if isinstance(mode, str) else list(mode)
+
+
+def for_mode(cfg: dict, mode: str) -> dict:
+    """The config as one shear mode's runs see it: ``shear_mode`` set to that mode alone."""
+    if mode not in shear_modes(cfg):
+        raise ValueError(f"shear_mode {mode!r} is not run by this config ({cfg['shear_mode']!r})")
+    return {**cfg, "shear_mode": mode}
 
 
 def theta_steps_deg(cfg: dict) -> np.ndarray:

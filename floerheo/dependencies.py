@@ -29,7 +29,8 @@ STAGE_CONFIG = {
     # stiffness at that pressure): that pressure is a knob of prepare, the others are not.
     "prepare": ("floe", "numerics", "preparation", "sweep.pressure_Pa:min"),
     "shear": ("floe", "numerics", "ocean", "shear_mode"),
-    "reduce": ("floe", "numerics", "reduce", "shear_mode", "fsd.seed"),
+    # ocean: version B's drag enters the momentum balance of the steady-state test.
+    "reduce": ("floe", "numerics", "ocean", "reduce", "shear_mode", "fsd.seed"),
     "collect": (),
     "fit": ("fit",),
     "figures": (),
@@ -114,9 +115,10 @@ def deck_files(deck: Path) -> list[Path]:
 
 
 def code_files(cfg: dict, stage: str) -> list[str]:
-    """Absolute paths of the code, decks and plugin the result of ``stage`` depends on."""
-    mode = shear_modes.of(cfg)
-    own = {"shear": mode.run_modules, "reduce": mode.reduce_modules}.get(stage, ())
+    """Absolute paths of the code, decks and plugin the result of ``stage`` depends on
+    (for shear and reduce, ``cfg`` is one shear mode's view, config.for_mode)."""
+    mode = shear_modes.of(cfg) if stage in ("shear", "reduce") else None
+    own = {"shear": mode.run_modules, "reduce": mode.reduce_modules}.get(stage, ()) if mode else ()
     # shear_modes imports the run and reduce modules of both modes; a stage depends on
     # those of its own mode and side only.
     others = {m for md in shear_modes.MODES.values() for m in md.run_modules + md.reduce_modules} - set(own)

@@ -88,7 +88,8 @@ WALL = ShearMode(
 
 LEES_EDWARDS = ShearMode(
     name="lees_edwards", deck="shear_lees_edwards.lmp",
-    config_keys=("lees_edwards", "output"),
+    # The imposed rates follow from the target I with the reduction's inertial length.
+    config_keys=("lees_edwards", "output", "reduce.inertial_length"),
     output_names=lees_edwards.output_names, run_modules=("lees_edwards",), reduce_modules=("lees_edwards",),
     _run=lees_edwards.run_shear, _reduce=_lees_edwards_reduce,
     _protocol_s=_lees_edwards_protocol_s)
@@ -97,7 +98,10 @@ MODES = {mode.name: mode for mode in (WALL, LEES_EDWARDS)}
 
 
 def of(cfg: dict) -> ShearMode:
-    """The shear mode of a validated config."""
+    """The shear mode of a validated config that runs one (config.for_mode gives that view
+    of a config running several)."""
+    if not isinstance(cfg["shear_mode"], str):
+        raise ValueError(f"shear_mode = {cfg['shear_mode']!r} names several modes: take one with config.for_mode")
     return MODES[cfg["shear_mode"]]
 
 

@@ -13,6 +13,8 @@ floerheo_config.check_configfiles(workflow.overwrite_configfiles)
 CFG = floerheo_config.validate(config)
 RESULTS = f"results/{CFG['name']}"
 GROUPS = floerheo_config.run_groups(CFG)
+# Shear modes run on the same floe sets and packs; each has its own shear and reduce rule.
+MODES = floerheo_config.shear_modes(CFG)
 VERSIONS = sorted(set(CFG["sweep"]["version"]))
 FLOE_SETS = sorted({g.floe_set for g in GROUPS})
 ENV = "../envs/environment.yaml"
@@ -21,28 +23,39 @@ SCRIPTS = Path(workflow.basedir) / "rules" / "scripts"
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"
 FLOE_SET = "alpha~{alpha}/beta~{beta}"
-# Files one shear run writes (theta steps or target I are known from the config).
-SHEAR_OUTPUTS = [f"{RESULTS}/shear/{GROUP}/{name}" for name in floerheo_stages.shear_output_names(CFG)]
 
 
-def stage_config(stage):
-    """The config knobs a stage reads, one param per config section: a change of one
-    reruns the stage, and the dry run names the section that changed."""
-    return floerheo_dependencies.stage_config(CFG, stage)
+def mode_config(mode):
+    """The config as the runs of one shear mode see it."""
+    return floerheo_config.for_mode(CFG, mode)
 
 
-def stage_code(stage):
+def stage_config(stage, mode=None):
+    """The config knobs a stage reads (of one shear mode's runs, for shear and reduce), one
+    param per config section: a change of one reruns the stage, and the dry run names the
+    section that changed."""
+    return floerheo_dependencies.stage_config(mode_config(mode) if mode else CFG, stage)
+
+
+def stage_code(stage, mode=None):
     """The floerheo modules, decks and plugin of a stage and its script, as inputs. An
     edit reruns the stage, a touch does not (Snakemake compares their checksums)."""
-    return floerheo_dependencies.code_files(CFG, stage) + [str(SCRIPTS / f"{stage}.py")]
+    files = floerheo_dependencies.code_files(mode_config(mode) if mode else CFG, stage)
+    return files + [str(SCRIPTS / f"{stage}.py")]
+
+
+def shear_outputs(mode):
+    """Files one shear run of ``mode`` writes (its theta steps or target I from the config)."""
+    names = floerheo_stages.shear_output_names(mode_config(mode))
+    return [f"{RESULTS}/shear/mode~{mode}/{GROUP}/{name}" for name in names]
 
 
 def reduced_steps():
-    return [f"{RESULTS}/reduced/{g.path}/steps.csv" for g in GROUPS]
+    return [f"{RESULTS}/reduced/mode~{mode}/{g.path}/steps.csv" for mode in MODES for g in GROUPS]
 
 
 def reduced_profiles():
-    return [f"{RESULTS}/reduced/{g.path}/profiles.csv" for g in GROUPS]
+    return [f"{RESULTS}/reduced/mode~{mode}/{g.path}/profiles.csv" for mode in MODES for g in GROUPS]
 
 
 FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png", "gamma_dot_vs_fsd.png"]
@@ -62,9 +75,10 @@ def intermediate_outputs():
     for floe_set in FLOE_SETS:
         out += [f"{RESULTS}/floes/{floe_set}/floes.csv", f"{RESULTS}/floes/{floe_set}/fsd.json"]
         out += [f"{RESULTS}/prepared/{floe_set}/prepared.data"]
-    shear_names = floerheo_stages.shear_output_names(CFG)
-    return out + [f"{RESULTS}/shear/{g.path}/{name}" for g in GROUPS for name in shear_names] + \
-        reduced_steps() + reduced_profiles()
+    for mode in MODES:
+        names = floerheo_stages.shear_output_names(mode_config(mode))
+        out += [f"{RESULTS}/shear/mode~{mode}/{g.path}/{name}" for g in GROUPS for name in names]
+    return out + reduced_steps() + reduced_profiles()
 
 
 def final_outputs():

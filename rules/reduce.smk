@@ -1,20 +1,24 @@
-rule reduce:
-    """Contact and kinetic stress, mu, I and phi per theta step of one run group."""
-    input:
-        shear=SHEAR_OUTPUTS,
-        fsd=rules.floes.output.fsd,
-        code=stage_code("reduce"),
-    params:
-        **stage_config("reduce"),
-    output:
-        steps=f"{RESULTS}/reduced/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/steps.csv",
-        profiles=f"{RESULTS}/reduced/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/profiles.csv",
-    log:
-        f"{RESULTS}/logs/reduce/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}.log",
-    conda:
-        ENV
-    script:
-        "scripts/reduce.py"
+for mode in MODES:
+
+    rule:
+        """Contact and kinetic stress, mu, I and phi per theta step or target I of one run group."""
+        name:
+            f"reduce_{mode}"
+        input:
+            shear=shear_outputs(mode),
+            fsd=rules.floes.output.fsd,
+            code=stage_code("reduce", mode),
+        params:
+            **stage_config("reduce", mode),
+        output:
+            steps=f"{RESULTS}/reduced/mode~{mode}/{GROUP}/steps.csv",
+            profiles=f"{RESULTS}/reduced/mode~{mode}/{GROUP}/profiles.csv",
+        log:
+            f"{RESULTS}/logs/reduce/mode~{mode}/{GROUP}.log",
+        conda:
+            ENV
+        script:
+            "scripts/reduce.py"
 
 
 rule collect:

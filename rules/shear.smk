@@ -1,21 +1,27 @@
-rule shear:
-    """One shear run per run group: theta (wall) or target I (lees_edwards) stepped inside it."""
-    input:
-        floes=rules.floes.output.floes,
-        fsd=rules.floes.output.fsd,
-        data=rules.prepare.output.data,
-        code=stage_code("shear"),
-    params:
-        **stage_config("shear"),
-    output:
-        SHEAR_OUTPUTS,
-    log:
-        lammps=f"{RESULTS}/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/log.lammps",
-        rule=f"{RESULTS}/logs/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}.log",
-    resources:
-        mpi="mpiexec",
-        tasks=CFG["run"]["mpi_tasks"],
-    conda:
-        ENV
-    script:
-        "scripts/shear.py"
+# One shear rule per shear mode the config runs (its outputs and knobs differ), on the
+# same floe sets and packs.
+for mode in MODES:
+
+    rule:
+        """One shear run per run group: theta (wall) or target I (lees_edwards) stepped inside it."""
+        name:
+            f"shear_{mode}"
+        input:
+            floes=rules.floes.output.floes,
+            fsd=rules.floes.output.fsd,
+            data=rules.prepare.output.data,
+            code=stage_code("shear", mode),
+        params:
+            **stage_config("shear", mode),
+        output:
+            shear_outputs(mode),
+        log:
+            lammps=f"{RESULTS}/shear/mode~{mode}/{GROUP}/log.lammps",
+            rule=f"{RESULTS}/logs/shear/mode~{mode}/{GROUP}.log",
+        resources:
+            mpi="mpiexec",
+            tasks=CFG["run"]["mpi_tasks"],
+        conda:
+            ENV
+        script:
+            "scripts/shear.py"

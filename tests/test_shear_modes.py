@@ -3,6 +3,8 @@
 import json
 
 import numpy as np
+import pytest
+import yaml
 import pandas as pd
 from numpy.testing import assert_allclose
 
@@ -17,7 +19,16 @@ def test_the_config_picks_the_mode(test_cfg):
     assert shear_modes.of(test_cfg) is shear_modes.WALL
     le = config.load(REPO / ".test" / "lees_edwards.yaml")
     assert shear_modes.of(le) is shear_modes.LEES_EDWARDS
-    assert set(shear_modes.MODES) == set(config.load_schema()["properties"]["shear_mode"]["enum"])
+    single, several = config.load_schema()["properties"]["shear_mode"]["oneOf"]
+    assert set(shear_modes.MODES) == set(single["enum"]) == set(several["items"]["enum"])
+    # A config running both modes: each mode's view picks its own; the whole config picks none.
+    both = config.validate({**yaml.safe_load((REPO / ".test" / "config.yaml").read_text()),
+                            "shear_mode": ["wall", "lees_edwards"]})
+    assert config.shear_modes(both) == ["wall", "lees_edwards"]
+    assert [shear_modes.of(config.for_mode(both, m)) for m in config.shear_modes(both)] == \
+        [shear_modes.WALL, shear_modes.LEES_EDWARDS]
+    with pytest.raises(ValueError, match="names several modes"):
+        shear_modes.of(both)
     assert shear_modes.LEES_EDWARDS.deck_path.is_file() and shear_modes.WALL.deck_path.is_file()
 
 
@@ -55,4 +66,4 @@ def test_a_column_the_reduction_writes_is_kept(test_cfg):
     steps = pd.DataFrame({"n_floes": [99], "mu": [0.3]})
     table = shear_modes.steps_table(test_cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), FSD_INFO, steps)
     assert list(table.n_floes) == [99] and list(table.columns).count("n_floes") == 1
-    assert np.isfinite(table.stiffness_number).all() and table.d_a_m.iloc[0] == 30.0
+    assert np.isfinite(table.stiffness_number).all() and table.d_a_closed_form_m.iloc[0] == FSD_INFO["d_a_closed_form_m"]

@@ -67,7 +67,7 @@ def _job_counts(stdout: str) -> dict:
 
 
 # Everything after the shear runs of the .test config (2 run groups, 2 versions).
-AFTER_SHEAR = {"reduce": 2, "collect": 1, "fit": 2, "figures": 2, "provenance": 1, "all": 1}
+AFTER_SHEAR = {"reduce_wall": 2, "collect": 1, "fit": 2, "figures": 2, "provenance": 1, "all": 1}
 
 
 class Checkout:
@@ -119,7 +119,7 @@ def test_smallest_config_end_to_end(checkout):
     # Every row says how it was made: configured spin-up, window and the FSD seed.
     assert (df.spinup_s == 20).all() and (df.window_configured_s == 40).all() and (df.fsd_seed == 20220101).all()
     # One LAMMPS log kept per LAMMPS run; version B ran the drag fix, version A did not.
-    shear = results / "shear" / GROUP / "p~6000"
+    shear = results / "shear" / "mode~wall" / GROUP / "p~6000"
     assert "fix ocean_drag mobile floe/drag" in (shear / "version~B" / "log.lammps").read_text()
     assert "floe/drag" not in (shear / "version~A" / "log.lammps").read_text().split("read_data")[1]
     assert (results / "prepared" / GROUP / "log.lammps").exists()
@@ -133,22 +133,22 @@ def test_smallest_config_end_to_end(checkout):
 @pytest.mark.workflow
 def test_window_edit_reruns_shear_and_descendants_only(checkout):
     counts = checkout.dry_run(checkout.edited_config("window_s: 40", "window_s: 50"))
-    assert counts == {"shear": 2, **AFTER_SHEAR}
+    assert counts == {"shear_wall": 2, **AFTER_SHEAR}
 
 
 @pytest.mark.workflow
 def test_fsd_seed_edit_reruns_everything_from_the_floes(checkout):
     counts = checkout.dry_run(checkout.edited_config("d_min_m: 5.0", "d_min_m: 5.0\n  seed: 7"))
-    assert counts == {"floes": 1, "prepare": 1, "shear": 2, **AFTER_SHEAR}
+    assert counts == {"floes": 1, "prepare": 1, "shear_wall": 2, **AFTER_SHEAR}
 
 
 @pytest.mark.workflow
 def test_prepare_depends_on_the_smallest_pressure_only(checkout):
     # A larger pressure adds run groups on the same pack; a smaller one changes the pack.
     larger = checkout.edited_config("pressure_Pa: [6000]", "pressure_Pa: [6000, 9000]")
-    assert checkout.dry_run(larger) == {"shear": 2, **AFTER_SHEAR, "reduce": 2}
+    assert checkout.dry_run(larger) == {"shear_wall": 2, **AFTER_SHEAR, "reduce_wall": 2}
     smaller = checkout.edited_config("pressure_Pa: [6000]", "pressure_Pa: [3000, 6000]")
-    assert checkout.dry_run(smaller) == {"prepare": 1, "shear": 4, **AFTER_SHEAR, "reduce": 4}
+    assert checkout.dry_run(smaller) == {"prepare": 1, "shear_wall": 4, **AFTER_SHEAR, "reduce_wall": 4}
 
 
 @pytest.mark.workflow
@@ -172,9 +172,9 @@ def _edited(path: Path):
 def test_deck_edits_rerun_the_rules_that_read_them(checkout):
     decks = checkout.repo / "inputs"
     with _edited(decks / "shear_wall.lmp"):  # the shear runs and what follows them
-        assert checkout.dry_run() == {"shear": 2, **AFTER_SHEAR}
+        assert checkout.dry_run() == {"shear_wall": 2, **AFTER_SHEAR}
     with _edited(decks / "include" / "timestep.lmp"):  # read by both decks: preparation too, not the floes
-        assert checkout.dry_run() == {"prepare": 1, "shear": 2, **AFTER_SHEAR}
+        assert checkout.dry_run() == {"prepare": 1, "shear_wall": 2, **AFTER_SHEAR}
     with _edited(decks / "shear_lees_edwards.lmp"):  # not read by a wall run
         assert checkout.dry_run() == {}
 
@@ -187,7 +187,7 @@ def test_code_edits_rerun_their_stage_and_a_touch_reruns_nothing(checkout):
     with _edited(package / "fit.py"):
         assert checkout.dry_run() == {"fit": 2, "figures": 2, "provenance": 1, "all": 1}
     with _edited(checkout.repo / "rules" / "scripts" / "shear.py"):
-        assert checkout.dry_run() == {"shear": 2, **AFTER_SHEAR}
+        assert checkout.dry_run() == {"shear_wall": 2, **AFTER_SHEAR}
     # Touching files (a checkout, a copy) changes no result: nothing reruns.
     later = time.time() + 5
     for path in [*package.glob("*.py"), *(checkout.repo / "rules" / "scripts").glob("*.py"),
@@ -227,9 +227,9 @@ def _snapshot(results: Path) -> dict:
 @pytest.mark.workflow
 def test_kill_during_reduce_then_rerun_gives_the_same_result(checkout):
     before = _snapshot(checkout.results)
-    _kill_during(checkout, "reduce", 0.5, "--forcerun", "reduce")
+    _kill_during(checkout, "reduce_wall", 0.5, "--forcerun", "reduce_wall")
     proc = checkout.run()
-    assert proc.returncode == 0 and _started(proc.stderr, "reduce"), proc.stderr[-3000:]
+    assert proc.returncode == 0 and _started(proc.stderr, "reduce_wall"), proc.stderr[-3000:]
     assert _snapshot(checkout.results) == before  # reduced/ complete again, the table unchanged
     assert checkout.dry_run() == {}
 
@@ -261,7 +261,7 @@ def test_failing_rerun_of_prepare_touches_no_finished_result(checkout):
     assert set(before) - set(after) == {Path("prepared") / GROUP / "prepared.data"}  # removed, not kept as done
     assert all(after[path] == before[path] for path in after)  # the shear runs and the table are untouched
     # The next run, with either config, remakes the pack and what follows it.
-    assert checkout.dry_run(failing) == checkout.dry_run() == {"prepare": 1, "shear": 2, **AFTER_SHEAR}
+    assert checkout.dry_run(failing) == checkout.dry_run() == {"prepare": 1, "shear_wall": 2, **AFTER_SHEAR}
 
 
 @pytest.mark.workflow
@@ -274,14 +274,15 @@ def test_lees_edwards_mode_end_to_end(tmp_path):
     assert set(df.shear_mode) == {"lees_edwards"}
     # Spin-up and window are strains (1.0 each): their time is strain / gamma_dot.
     assert (abs(df.spinup_s * df.gamma_dot_per_s - 1.0) < 1e-9).all()
-    log_b = (results / "shear" / GROUP / "p~6000" / "version~B" / "log.lammps").read_text()
+    log_b = (results / "shear" / "mode~lees_edwards" / GROUP / "p~6000" / "version~B" / "log.lammps").read_text()
     assert "floe/drag rho_w 1027.0 cdw 0.005 shear" in log_b  # ocean moving with the mean shear
 
 
 def test_config_values_on_top_of_the_default_config(tmp_path):
     proc = _snakemake(tmp_path, "-n", "--config", "name=other")
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert _job_counts(proc.stdout)["shear"] == 8  # the default sweep, under another name
+    counts = _job_counts(proc.stdout)  # the default sweep (both shear modes), under another name
+    assert counts["shear_wall"] == counts["shear_lees_edwards"] == 8
     assert "results/other/rheology.csv" in proc.stdout
 
 
@@ -289,14 +290,14 @@ def test_an_empty_configfile_is_refused(tmp_path):
     empty = tmp_path / "empty.yaml"
     empty.write_text("{}\n")
     proc = _snakemake(tmp_path, "-n", "--configfile", str(empty))
-    assert proc.returncode != 0 and "'name' is a required property" in proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "a configuration must be a non-empty mapping" in proc.stdout + proc.stderr
 
 
 def test_herman2022_dry_run_lists_252_run_groups(tmp_path):
     proc = _snakemake(tmp_path, "-n", "--configfile", str(REPO / "config" / "herman2022.yaml"))
     assert proc.returncode == 0, proc.stderr[-3000:]
     counts = _job_counts(proc.stdout)
-    assert counts["shear"] == 252 and counts["reduce"] == 252 and counts["floes"] == 42
+    assert counts["shear_wall"] == 252 and counts["reduce_wall"] == 252 and counts["floes"] == 42
 
 
 def test_bad_config_stops_before_any_job(tmp_path):
