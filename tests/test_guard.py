@@ -40,16 +40,19 @@ def _stopped_by_guard(deck, variables, tmp_path, data_path, output):
     return str(exc.value), step, code, n_guard
 
 
-def test_healthy_demo_run_does_not_trip_and_states_the_guard(sheared_run, test_cfg):
+def test_healthy_demo_run_does_not_trip_and_states_the_guard(sheared_run, test_cfg, prepared_pack):
     log = (sheared_run / "log.lammps").read_text()
     n_guard, contact_times, overlap_max = GUARD_LINE.search(log).groups()
     assert "shear run finished" in log
     # Checked every 2 binary contact times: 2 / dt_safety steps.
     assert float(contact_times) == 2.0 and int(n_guard) == int(np.ceil(2.0 / test_cfg["numerics"]["dt_safety"]))
-    # Soft contact: the limit is the overlap of a head-on collision of the smallest floes at
-    # 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)), above the 5 % floor.
+    # Soft contact: the limit is the larger of the overlap of a head-on collision of the smallest
+    # floes at 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)), and that of a force chain of 30 times the
+    # load p h 2 r_max of the largest floes, 60 r_max / (kappa r_min), above the 5 % floor.
     kappa = contact.stiffness_number(test_cfg, 6000.0)
-    assert_allclose(float(overlap_max), 12 * np.sqrt(np.pi / (2 * kappa)), rtol=1e-6)
+    radii = pd.read_csv(prepared_pack / "floes.csv").r_m
+    impact, chain = 12 * np.sqrt(np.pi / (2 * kappa)), 60 * radii.max() / (kappa * radii.min())
+    assert_allclose(float(overlap_max), max(impact, chain, 0.05), rtol=1e-6)
 
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
