@@ -1,5 +1,7 @@
-# conda users: conda env create -f envs/environment.yaml && conda activate floerheo
-# then build the plugins and install the package: make plugins (see README).
+# The environment the rules name (conda: directives). `snakemake --sdm conda` creates it,
+# with floerheo installed from this checkout (-e .., relative to this file); the drag plugin
+# is built into the checkout once (`make plugins`), where the installed package finds it.
+# By hand: conda env create -f envs/environment.yaml && conda activate floerheo.
 # Same packages and pins as envs/requirements.txt; LAMMPS comes from its wheel.
 name: floerheo
 channels:
@@ -21,3 +23,4 @@ dependencies:
       - jsonschema==4.26.0
       - PyYAML==6.0.4
       - pytest==9.2.0
+      - -e ..

@@ -36,7 +36,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
-INPUTS_DIR = REPO_ROOT / "inputs"
+
+
+def _inputs_dir() -> Path:
+    """The LAMMPS decks: inputs/ of the checkout (a clone, an editable install), else the copy an
+    installed package carries as floerheo/inputs (pyproject.toml)."""
+    checkout = REPO_ROOT / "inputs"
+    return checkout if (checkout / "shear_wall.lmp").is_file() else Path(__file__).resolve().parent / "inputs"
+
+
+INPUTS_DIR = _inputs_dir()
 _SCRATCH_PREFIX = ".lammps-"
 _STOP_GRACE_S = 10.0  # how long LAMMPS (or mpiexec and its ranks) gets to stop on SIGTERM
 

@@ -21,7 +21,9 @@ def test_conda_env_matches_requirements():
     pip = _pins((REPO / "envs" / "requirements.txt").read_text().splitlines())
     env = yaml.safe_load((REPO / "envs" / "environment.yaml").read_text())
     conda_pip = [d for d in env["dependencies"] if isinstance(d, dict)][0]["pip"]
-    assert _pins(conda_pip) == pip
+    # Besides the pins, the environment installs floerheo from the checkout (the rules' conda: env).
+    assert "-e .." in conda_pip
+    assert _pins([d for d in conda_pip if d != "-e .."]) == pip
     assert pip["lammps[mpi]"] == "2025.7.22.4.0"
 
 
