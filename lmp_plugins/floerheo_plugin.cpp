@@ -5,6 +5,7 @@
    ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
 #include "fix_floe_drag.h"
+#include "pair_floe2d.h"
 
 using namespace LAMMPS_NS;
 
@@ -35,6 +36,11 @@ static Fix *floe_drag_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixFloeDrag(lmp, argc, argv);
 }
 
+static Pair *floe2d_creator(LAMMPS *lmp)
+{
+  return new PairFloe2d(lmp);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
@@ -47,5 +53,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.author = "floerheo developers";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_drag_creator;
   plugin.handle = handle;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "floe2d";
+  plugin.info = "floerheo 2d floe contact law (pair_style granular's hooke + linear_history, in-plane)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &floe2d_creator;
   (*register_plugin)(&plugin, lmp);
 }
