@@ -79,6 +79,7 @@ def material_variables(cfg: dict, pressure_Pa: float | None = None) -> dict:
         "stiffness_scale": stiffness_scale(cfg, pressure_Pa),
         "dt_safety": nm["dt_safety"],
         "dt_safety_max": DT_SAFETY_MAX,  # the deck's own refusal (inputs/include/timestep.lmp)
+        "contact_pair": nm["contact_pair"],  # pair_style of inputs/include/floe_contact.lmp
     }
 
 
