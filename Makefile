@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-shear-modes crosscheck
+.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes crosscheck
 
 all: demo
 
@@ -62,6 +62,12 @@ bench-skip: setup
 
 bench-throughput: setup
 	$(BIN)/python bench/throughput/run.py
+
+# Pair styles (granular, floe2d) and LIGGGHTS 3.8 on the same cell, then what Modify pays for.
+bench-engines: setup
+	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)
+	$(BIN)/python bench/throughput/engines.py
+	$(BIN)/python bench/throughput/modify_costs.py
 
 bench-shear-modes: setup
 	$(BIN)/python bench/shear_modes/run.py

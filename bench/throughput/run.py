@@ -138,7 +138,90 @@ def write_report(result):
         "",
         "Raw numbers: `results.json`.",
     ]
+    if (HERE / "engines.json").exists():
+        lines += engine_section(json.loads((HERE / "engines.json").read_text()))
+    if (HERE / "modify_costs.json").exists():
+        lines += modify_section(json.loads((HERE / "modify_costs.json").read_text()))
     write_markdown(HERE, lines)
+
+
+def modify_section(result: dict) -> list[str]:
+    """The table of bench/throughput/modify_costs.py: what each per-step piece of the deck costs."""
+    rows = result["rows"]
+    base = rows[0]
+    lines = ["", "## What Modify pays for", "",
+             f"Made by `bench/throughput/modify_costs.py` on {result['machine']}: the shear deck with one piece "
+             f"changed at a time, {result['pack']}, pair_style floe2d, default law, same steps; fastest of "
+             "several runs in turn.", "",
+             "| variant | change | ns / floe-step | Modify ns / floe-step | Modify % | saved vs shipped [ns / floe-step] |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        lines.append(f"| {r['variant']} | {r['change'] or '-'} | {r['ns_per_floe_step']:.1f} | "
+                     f"{r['modify_ns_per_floe_step']:.1f} | {r['percent']['Modify']:.1f} | "
+                     f"{base['ns_per_floe_step'] - r['ns_per_floe_step']:+.1f} |")
+    lines += [
+        "", "Reading and proposed cuts:", "",
+        "- **Forcing as numbers** is the lever. `fix addforce` with equal-style variables evaluates them every "
+        "step and then calls `addstep_compute(step + 1)`, which makes every time-dependent compute current at the "
+        "next step: `compute stress/atom` of the time series then has the per-atom virial tallied on every step "
+        "(pair and fix rigid), not only on sample steps. The force is constant within a theta step, so the deck "
+        "can pass numbers and set them again at each theta step (`fix drive top addforce $(v_fx_floe) "
+        "$(v_fy_floe) 0.0`, in the loop after theta is set). Same physics to round-off: the time series are "
+        "identical for the first ~7000 steps of the test cell, then part as the flow's chaos amplifies the last "
+        "bits. Not applied to `inputs/shear_wall.lmp` yet: it flips the creep case of "
+        "`tests/test_shear.py::test_steady_flag_on_an_accelerating_and_a_creeping_cell` (theta = 10 deg: "
+        "`quasi_static` turns false), so that test rests on one trajectory of a borderline state and needs a "
+        "margin first.",
+        "- **enforce2d**: with `contact_pair: floe2d` the contact forces have no z component and no in-plane "
+        "torque by construction; the fix only re-zeroes what is zero. Worth dropping for floe2d runs once a test "
+        "checks that z and the in-plane spins stay exactly zero over a shear run; keep it for granular.",
+        "- **Rigid top body**: `aveforce` is cheaper but not the same physics (equal masses, no rotation): keep "
+        "`fix rigid`.",
+        "- **Guard**: evaluated at sample steps only; its cost is within the noise: keep it.",
+    ]
+    lines += ["", "Raw numbers: `modify_costs.json`."]
+    return lines
+
+
+def engine_section(result: dict) -> list[str]:
+    """The table of bench/throughput/engines.py: pair styles and LIGGGHTS on the same packs."""
+    rows = result["rows"]
+    lines = [
+        "", "## Contact pair styles and LIGGGHTS on the same cell", "",
+        "Made by `make bench-engines` (`bench/throughput/engines.py`; LIGGGHTS 3.8 from the Debian package, "
+        f"installed as `make crosscheck` does), on {result['machine']}. Same prepared pack, law, time step and steps "
+        f"for every row of a pack (theta = {result['theta_deg']:g} deg, version A, spin-up + window, 10 time-series "
+        "samples, no frames); every variant run several times in turn and the fastest kept (the machine is shared). "
+        "Contacts: touching pairs the pair style evaluates, counted in frames of the granular run. "
+        "ns / contact-step is the Pair time only; ns / floe-step the whole loop.",
+        "",
+        f"Machine load (5-min load average on {result.get('cores', '?')} cores) before and after: "
+        + " and ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
+        "every absolute number is inflated and noisy; the ratios of variants run in turn are the reliable part.",
+        "",
+        "| pack | engine | pair style | law | floes | steps | contacts | ns / floe-step | ns / contact-step | "
+        "Pair % | Neigh % | Comm % | Modify % |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        p = r["percent"]
+        lines.append(f"| {r['pack']} | {r['engine']} | {r['pair']} | {r['law']} | {r['atoms']} | {r['steps']} | "
+                     f"{r['contacts']:.0f} | {r['ns_per_floe_step']:.1f} | {r['ns_per_contact_step']:.1f} | "
+                     + " | ".join(f"{p[k]:.1f}" for k in ("Pair", "Neigh", "Comm", "Modify")) + " |")
+    lines += ["", "Speed ratios (per floe-step, same pack and law):", ""]
+    by = {(r["pack"], r["engine"], r["pair"], r["law"]): r for r in rows}
+    for (pack, engine, pair, law), r in by.items():
+        if pair != "floe2d":
+            continue
+        ref = by.get((pack, "LAMMPS", "granular", law))
+        lig = by.get((pack, "LIGGGHTS 3.8", "gran hooke/stiffness", law))
+        parts = [f"{ref['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x granular (Pair alone "
+                 f"{ref['ns_per_contact_step'] / r['ns_per_contact_step']:.2f}x)"] if ref else []
+        if lig:
+            parts.append(f"{lig['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x LIGGGHTS")
+        lines.append(f"- {pack}, {law} law: floe2d runs at " + ", ".join(parts) + ".")
+    lines += ["", "Raw numbers: `engines.json`."]
+    return lines
 
 
 if __name__ == "__main__":

@@ -1,0 +1,97 @@
+"""What the shear cell's Modify time pays for: the deck (inputs/shear_wall.lmp) run with one
+per-step piece changed at a time, on the same pack and steps as engines.py's small pack
+(pair_style floe2d, default law, theta = 24 deg). Writes modify_costs.json here; run.py puts
+the table into README.md.
+
+    .venv/bin/python bench/throughput/modify_costs.py     (after engines.py: it reuses its pack)
+
+The variants are measurements, not production decks: some drop a check the tests rely on
+(the guard, enforce2d) to show what it costs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+import engines  # noqa: E402
+from common import LEAN_OUTPUTS, make_cfg, prepared  # noqa: E402
+
+from floerheo import config, shear  # noqa: E402
+from floerheo.lammps_run import INPUTS_DIR, run_deck  # noqa: E402
+
+DECK = INPUTS_DIR / "shear_wall.lmp"
+REPEATS = 5  # runs are short (~2 s); the differences are a few tens of per cent of a noisy total
+# (name, what changes, [(text of the deck, replacement)]); each text must occur once.
+VARIANTS = [
+    ("deck as shipped", "", []),
+    ("forcing as constants", "fix addforce takes the top force as numbers, fixed per theta step, instead of "
+     "equal-style variables evaluated every step",
+     [("fix drive top addforce v_fx_floe v_fy_floe 0.0", "fix drive top addforce $(v_fx_floe) $(v_fy_floe) 0.0")]),
+    ("no enforce2d", "fix enforce2d removed (z forces and in-plane torques are zero with this pair style)",
+     [("fix plane all enforce2d", "")]),
+    ("top body by aveforce", "fix rigid single replaced by fix aveforce on the top floes (equal masses only, "
+     "no spin: not the same physics, an upper bound of what rigid costs)",
+     [("fix top_body top rigid single force * on on off torque * off off off",
+       "fix top_integrate top nve/sphere disc\nfix top_body top aveforce NULL NULL NULL")]),
+    ("no guard", "the blow-up guard (fix halt every sample) removed",
+     [("fix guard all halt ${n_ts} v_unstable > 0.5 error hard message yes", "")]),
+]
+
+
+def variant_deck(edits: list[tuple[str, str]], path: Path) -> Path:
+    text = DECK.read_text()
+    for old, new in edits:
+        if text.count(old) != 1:
+            raise SystemExit(f"{DECK}: expected one '{old}', found {text.count(old)}: update {__file__}")
+        text = text.replace(old, new)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+def main():
+    label, area = engines.PACKS[0]
+    sections = {"sweep": {"alpha": [engines.ALPHA], "beta_m": [engines.BETA], "pressure_Pa": [engines.PRESSURE],
+                          "version": ["A"]},
+                "fsd": {"total_area_m2": area}, "shear": {"spinup_s": engines.SPINUP_S, "window_s": engines.WINDOW_S},
+                "numerics": {"contact_pair": "floe2d"}}
+    cfg = make_cfg(**sections)
+    work = engines.WORK / "modify"
+    pack = prepared(make_cfg(**{k: v for k, v in sections.items() if k != "numerics"}), engines.ALPHA, engines.BETA,
+                    engines.pack_dir(label))
+    group = config.RunGroup(engines.ALPHA, engines.BETA, engines.PRESSURE, "A")
+    radii = pd.read_csv(pack / "floes.csv").r_m
+    variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
+                 "dump_contacts": 0, "dump_frames": 0, "timeseries_per_window": 10, "data_in": "prepared.data"}
+    best: dict[str, dict] = {}
+    for _ in range(REPEATS):
+        for name, what, edits in VARIANTS:
+            deck = variant_deck(edits, work / name.replace(" ", "_") / "shear_wall.lmp")
+            run = run_deck(deck, variables, {n: deck.parent / n for n in LEAN_OUTPUTS}, deck.parent / "log.lammps",
+                           inputs={"prepared.data": pack / "prepared.data"})
+            row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"))
+            row["variant"], row["change"] = name, what
+            row["modify_ns_per_floe_step"] = row["ns_per_floe_step"] * row["percent"]["Modify"] / 100
+            if name not in best or row["seconds"] < best[name]["seconds"]:
+                best[name] = row
+            print(name, f"{row['ns_per_floe_step']:.1f} ns/floe-step, Modify {row['modify_ns_per_floe_step']:.1f}",
+                  flush=True)
+    result = {"machine": f"{platform.machine()}, {platform.node()}", "pack": label, "rows": list(best.values()),
+              "load_average_5min": os.getloadavg()[1], "cores": os.cpu_count()}
+    (HERE / "modify_costs.json").write_text(json.dumps(result, indent=2))
+    import run as report  # noqa: E402 (bench/throughput/run.py writes README.md)
+
+    report.write_report(json.loads((HERE / "results.json").read_text()))
+
+
+if __name__ == "__main__":
+    main()
