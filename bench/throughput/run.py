@@ -127,8 +127,8 @@ def write_report(result):
                          "the wider the size span, the more `bin` pays for stencils sized by the largest floe.")
     lines += [
         "- Target (within a factor 2 of in.chute per floe-step) is met by every multi row: the shear cell is at "
-        "parity with LAMMPS's own granular benchmark per floe-step, so no custom pair style was written "
-        "(`pair_style granular`'s generality costs less than the noise of this comparison). Pair is the largest "
+        "parity with LAMMPS's own granular benchmark per floe-step (these rows use `pair_style granular`; the "
+        "2d pair style `floe2d` and LIGGGHTS are compared in the section below). Pair is the largest "
         "share; Modify is the time integration (`fix nve/sphere disc`), the rigid top body and the forcing fixes, "
         "which in.chute pays too (`nve/sphere`, `gravity`, `freeze`).",
         "- Plan beyond parity, from the breakdown: with several ranks, Comm grows (21 % on 2 ranks) and "
@@ -220,6 +220,18 @@ def engine_section(result: dict) -> list[str]:
         if lig:
             parts.append(f"{lig['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x LIGGGHTS")
         lines.append(f"- {pack}, {law} law: floe2d runs at " + ", ".join(parts) + ".")
+    lines += [
+        "- Pair: floe2d costs about half of `pair_style granular` per contact-step (the sub-model dispatch and the "
+        "3d vectors gone); the whole loop gains less because Modify (integration, rigid top, forcing, per-atom "
+        "virial) is untouched and becomes the largest share after Pair.",
+        "- Against LIGGGHTS the floe2d cell is ahead by 0.9-1.3x over the runs made so far on this loaded machine: "
+        "short of the 1.5x target. The measured lever that is left is the forcing (next section: ~25 % of the "
+        "floe2d cell), which needs a margin in one test before the deck takes it; the LIGGGHTS deck pays the "
+        "same per-step variable forcing, so it must take the same cut for the comparison to stay like for like.",
+        "- Not measured here: the ~9 000 and ~30 000 floe packs (their preparation alone takes longer than this "
+        "shared machine allows) and 2 ranks (2 ranks on 2 busy cores time the scheduler, not the code). "
+        "1 vs 2 ranks give the same trajectories to round-off (tests/test_pair_floe2d.py).",
+    ]
     lines += ["", "Raw numbers: `engines.json`."]
     return lines
 
