@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from floerheo import config, contact, lammps_run, reduce, shear
+from floerheo import config, contact, lammps_run, lees_edwards, prepare, reduce, shear
 from floerheo.dumps import column, read_custom_dump
 
-from .conftest import DECKS, run_lmp
+from .conftest import DECKS, REPO, run_lmp
 
 K_N = 5.0e9 * 0.5  # E h [N/m], faithful stiffness
 STATE = ("x", "y", "vx", "vy", "omegaz")
@@ -225,6 +225,28 @@ def test_shear_cell_matches_granular_within_statistical_error(sheared_run, prepa
     new, _ = reduce.reduce_run(tmp_path, info, cfg)
     for name, sd in TRAJECTORY_SD.items():
         assert_allclose(new[name], ref[name], rtol=0, atol=3 * np.sqrt(2) * sd, err_msg=name)
+
+
+def test_lees_edwards_mode_equals_granular_until_chaos(tmp_path):
+    """The rate-controlled mode (triclinic box, fix deform remap v: ghost velocities carry the
+    shear) gives granular's time series until round-off is amplified (~8 samples here)."""
+    raw = _raw(config.load(REPO / ".test" / "lees_edwards.yaml"))
+    cfg = config.validate(raw)
+    prepare.write_floe_set(cfg, 1.5, 10.0, tmp_path / "floes.csv", tmp_path / "fsd.json")
+    prepare.prepare_pack(cfg, tmp_path / "floes.csv", tmp_path / "fsd.json", tmp_path / "prepared.data",
+                         tmp_path / "prep.log")
+    series = {}
+    for pair in ("granular", "floe2d"):
+        run = tmp_path / pair
+        run.mkdir()
+        pair_cfg = config.validate({**raw, "numerics": {**raw["numerics"], "contact_pair": pair}})
+        lees_edwards.run_shear(pair_cfg, config.RunGroup(1.5, 10.0, 6000.0, "B"), tmp_path / "floes.csv",
+                               tmp_path / "fsd.json", tmp_path / "prepared.data", run, run / "log.lammps")
+        assert f"pair_style  {pair}" in (run / "log.lammps").read_text()
+        series[pair] = np.loadtxt(next(run.glob("timeseries*.txt")))
+    ref, new = series["granular"], series["floe2d"]
+    assert ref.shape == new.shape and len(ref) > 8
+    assert np.abs(new[:8] - ref[:8]).max() <= 1e-10 * np.abs(ref[:8]).max()
 
 
 def _raw(cfg: dict) -> dict:
