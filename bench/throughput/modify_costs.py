@@ -45,6 +45,8 @@ VARIANTS = [
     ("no guard", "the blow-up guard (fix halt every sample) removed",
      [("fix guard all halt ${n_ts} v_unstable > 0.5 error hard message yes", "")]),
 ]
+# Neighbour skin [d_min] instead of numerics.skin_d_min (0.5): fewer listed pairs, more rebuilds.
+SKINS = (0.25, 0.1)
 
 
 def variant_deck(edits: list[tuple[str, str]], path: Path) -> Path:
@@ -72,12 +74,16 @@ def main():
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
                  "dump_contacts": 0, "dump_frames": 0, "timeseries_per_window": 10, "data_in": "prepared.data"}
+    d_min = 2 * radii.min()
+    cases = [(name, what, edits, {}) for name, what, edits in VARIANTS]
+    cases += [(f"skin {k:g} d_min", f"neighbour skin {k:g} d_min instead of {cfg['numerics']['skin_d_min']:g}",
+               [], {"skin": k * d_min}) for k in SKINS]
     best: dict[str, dict] = {}
     for _ in range(REPEATS):
-        for name, what, edits in VARIANTS:
+        for name, what, edits, overrides in cases:
             deck = variant_deck(edits, work / name.replace(" ", "_") / "shear_wall.lmp")
-            run = run_deck(deck, variables, {n: deck.parent / n for n in LEAN_OUTPUTS}, deck.parent / "log.lammps",
-                           inputs={"prepared.data": pack / "prepared.data"})
+            run = run_deck(deck, {**variables, **overrides}, {n: deck.parent / n for n in LEAN_OUTPUTS},
+                           deck.parent / "log.lammps", inputs={"prepared.data": pack / "prepared.data"})
             row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"))
             row["variant"], row["change"] = name, what
             row["modify_ns_per_floe_step"] = row["ns_per_floe_step"] * row["percent"]["Modify"] / 100

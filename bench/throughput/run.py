@@ -178,6 +178,11 @@ def modify_section(result: dict) -> list[str]:
         "- **Rigid top body**: `aveforce` is cheaper but not the same physics (equal masses, no rotation): keep "
         "`fix rigid`.",
         "- **Guard**: evaluated at sample steps only; its cost is within the noise: keep it.",
+        "- **Neighbour skin** below 0.5 d_min: fewer listed pairs (4 per contact at 0.5 d_min) but more rebuilds; "
+        "at 0.25 d_min within the noise of these runs (it cost 6 % on the 1864-floe pack in a separate run), at "
+        "0.1 d_min dearer: no lever, dropped.",
+        "- Run-to-run noise on this machine is ~10 ns / floe-step (compare two repeats of one variant): only the "
+        "forcing saving stands clear of it in every repeat.",
     ]
     lines += ["", "Raw numbers: `modify_costs.json`."]
     return lines
