@@ -127,8 +127,8 @@ def write_report(result):
                          "the wider the size span, the more `bin` pays for stencils sized by the largest floe.")
     lines += [
         "- Target (within a factor 2 of in.chute per floe-step) is met by every multi row: the shear cell is at "
-        "parity with LAMMPS's own granular benchmark per floe-step, so no custom pair style was written "
-        "(`pair_style granular`'s generality costs less than the noise of this comparison). Pair is the largest "
+        "parity with LAMMPS's own granular benchmark per floe-step (these rows use `pair_style granular`; the "
+        "2d pair style `floe2d` and LIGGGHTS are compared in the section below). Pair is the largest "
         "share; Modify is the time integration (`fix nve/sphere disc`), the rigid top body and the forcing fixes, "
         "which in.chute pays too (`nve/sphere`, `gravity`, `freeze`).",
         "- Plan beyond parity, from the breakdown: with several ranks, Comm grows (21 % on 2 ranks) and "
@@ -138,7 +138,107 @@ def write_report(result):
         "",
         "Raw numbers: `results.json`.",
     ]
+    if (HERE / "engines.json").exists():
+        lines += engine_section(json.loads((HERE / "engines.json").read_text()))
+    if (HERE / "modify_costs.json").exists():
+        lines += modify_section(json.loads((HERE / "modify_costs.json").read_text()))
     write_markdown(HERE, lines)
+
+
+def modify_section(result: dict) -> list[str]:
+    """The table of bench/throughput/modify_costs.py: what each per-step piece of the deck costs."""
+    rows = result["rows"]
+    base = rows[0]
+    lines = ["", "## What Modify pays for", "",
+             f"Made by `bench/throughput/modify_costs.py` on {result['machine']}: the shear deck with one piece "
+             f"changed at a time, {result['pack']}, pair_style floe2d, default law, same steps; fastest of "
+             "several runs in turn.", "",
+             "| variant | change | ns / floe-step | Modify ns / floe-step | Modify % | saved vs shipped [ns / floe-step] |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        lines.append(f"| {r['variant']} | {r['change'] or '-'} | {r['ns_per_floe_step']:.1f} | "
+                     f"{r['modify_ns_per_floe_step']:.1f} | {r['percent']['Modify']:.1f} | "
+                     f"{base['ns_per_floe_step'] - r['ns_per_floe_step']:+.1f} |")
+    lines += [
+        "", "Reading and proposed cuts:", "",
+        "- **Forcing as numbers** is the lever. `fix addforce` with equal-style variables evaluates them every "
+        "step and then calls `addstep_compute(step + 1)`, which makes every time-dependent compute current at the "
+        "next step: `compute stress/atom` of the time series then has the per-atom virial tallied on every step "
+        "(pair and fix rigid), not only on sample steps. The force is constant within a theta step, so the deck "
+        "can pass numbers and set them again at each theta step (`fix drive top addforce $(v_fx_floe) "
+        "$(v_fy_floe) 0.0`, in the loop after theta is set). Same physics to round-off: the time series are "
+        "identical for the first ~7000 steps of the test cell, then part as the flow's chaos amplifies the last "
+        "bits. Not applied to `inputs/shear_wall.lmp` yet: it flips the creep case of "
+        "`tests/test_shear.py::test_steady_flag_on_an_accelerating_and_a_creeping_cell` (theta = 10 deg: "
+        "`quasi_static` turns false), so that test rests on one trajectory of a borderline state and needs a "
+        "margin first.",
+        "- **enforce2d**: with `contact_pair: floe2d` the contact forces have no z component and no in-plane "
+        "torque by construction; the fix only re-zeroes what is zero. Worth dropping for floe2d runs once a test "
+        "checks that z and the in-plane spins stay exactly zero over a shear run; keep it for granular.",
+        "- **Rigid top body**: `aveforce` is cheaper but not the same physics (equal masses, no rotation): keep "
+        "`fix rigid`.",
+        "- **Guard**: evaluated at sample steps only; its cost is within the noise: keep it.",
+        "- **Neighbour skin** below 0.5 d_min: fewer listed pairs (4 per contact at 0.5 d_min) but more rebuilds; "
+        "at 0.25 d_min within the noise of these runs (it cost 6 % on the 1864-floe pack in a separate run), at "
+        "0.1 d_min dearer: no lever, dropped.",
+        "- Run-to-run noise on this machine is ~10 ns / floe-step (compare two repeats of one variant): only the "
+        "forcing saving stands clear of it in every repeat.",
+    ]
+    lines += ["", "Raw numbers: `modify_costs.json`."]
+    return lines
+
+
+def engine_section(result: dict) -> list[str]:
+    """The table of bench/throughput/engines.py: pair styles and LIGGGHTS on the same packs."""
+    rows = result["rows"]
+    lines = [
+        "", "## Contact pair styles and LIGGGHTS on the same cell", "",
+        "Made by `make bench-engines` (`bench/throughput/engines.py`; LIGGGHTS 3.8 from the Debian package, "
+        f"installed as `make crosscheck` does), on {result['machine']}. Same prepared pack, law, time step and steps "
+        f"for every row of a pack (theta = {result['theta_deg']:g} deg, version A, spin-up + window, 10 time-series "
+        "samples, no frames); every variant run several times in turn and the fastest kept (the machine is shared). "
+        "Contacts: touching pairs the pair style evaluates, counted in frames of the granular run. "
+        "ns / contact-step is the Pair time only; ns / floe-step the whole loop.",
+        "",
+        f"Machine load (5-min load average on {result.get('cores', '?')} cores) before and after: "
+        + " and ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
+        "every absolute number is inflated and noisy; the ratios of variants run in turn are the reliable part.",
+        "",
+        "| pack | engine | pair style | law | floes | steps | contacts | ns / floe-step | ns / contact-step | "
+        "Pair % | Neigh % | Comm % | Modify % |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        p = r["percent"]
+        lines.append(f"| {r['pack']} | {r['engine']} | {r['pair']} | {r['law']} | {r['atoms']} | {r['steps']} | "
+                     f"{r['contacts']:.0f} | {r['ns_per_floe_step']:.1f} | {r['ns_per_contact_step']:.1f} | "
+                     + " | ".join(f"{p[k]:.1f}" for k in ("Pair", "Neigh", "Comm", "Modify")) + " |")
+    lines += ["", "Speed ratios (per floe-step, same pack and law):", ""]
+    by = {(r["pack"], r["engine"], r["pair"], r["law"]): r for r in rows}
+    for (pack, engine, pair, law), r in by.items():
+        if pair != "floe2d":
+            continue
+        ref = by.get((pack, "LAMMPS", "granular", law))
+        lig = by.get((pack, "LIGGGHTS 3.8", "gran hooke/stiffness", law))
+        parts = [f"{ref['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x granular (Pair alone "
+                 f"{ref['ns_per_contact_step'] / r['ns_per_contact_step']:.2f}x)"] if ref else []
+        if lig:
+            parts.append(f"{lig['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x LIGGGHTS")
+        lines.append(f"- {pack}, {law} law: floe2d runs at " + ", ".join(parts) + ".")
+    lines += [
+        "- Pair: floe2d costs about half of `pair_style granular` per contact-step (the sub-model dispatch and the "
+        "3d vectors gone); the whole loop gains less because Modify (integration, rigid top, forcing, per-atom "
+        "virial) is untouched and becomes the largest share after Pair.",
+        "- Against LIGGGHTS the floe2d cell is ahead by 0.9-1.3x over the runs made so far on this loaded machine: "
+        "short of the 1.5x target. The measured lever that is left is the forcing (next section: ~25 % of the "
+        "floe2d cell), which needs a margin in one test before the deck takes it; the LIGGGHTS deck pays the "
+        "same per-step variable forcing, so it must take the same cut for the comparison to stay like for like.",
+        "- Not measured here: the ~9 000 and ~30 000 floe packs (their preparation alone takes longer than this "
+        "shared machine allows) and 2 ranks (2 ranks on 2 busy cores time the scheduler, not the code). "
+        "1 vs 2 ranks give the same trajectories to round-off (tests/test_pair_floe2d.py).",
+    ]
+    lines += ["", "Raw numbers: `engines.json`."]
+    return lines
 
 
 if __name__ == "__main__":
