@@ -142,7 +142,9 @@ def test_yaml_keys_given_twice_are_refused(tmp_path):
         with pytest.raises(config.ConfigError, match=f"key '{dup.split(':')[0]}' given twice in one mapping"):
             config.load(path)
     path.write_text(text.replace("  d_min_m: 6.0\n", "  d_min_m: 6.0\n  d_min_m: 8.0\n"))
-    with pytest.raises(config.ConfigError, match=r"key 'd_min_m' given twice in one mapping \(lines 24 and 25\)"):
+    line = text.splitlines().index("  d_min_m: 6.0") + 1  # 1-based line of the first one
+    with pytest.raises(config.ConfigError,
+                       match=rf"key 'd_min_m' given twice in one mapping \(lines {line} and {line + 1}\)"):
         config.load(path)
 
 
