@@ -76,5 +76,18 @@ crosscheck: setup
 	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)
 	$(BIN)/python bench/crosscheck/run.py
 
+# A single-node SLURM cluster on this machine (root; installs the Debian packages if
+# missing), and the workflow run through profiles/slurm on it. Not in CI (~6 min).
+.PHONY: slurm-up slurm-down test-slurm
+slurm-up:
+	tools/slurm/slurm-up.sh
+
+slurm-down:
+	tools/slurm/slurm-down.sh
+
+test-slurm: setup slurm-up
+	mkdir -p tests/slurm
+	bash -o pipefail -c '$(BIN)/python -m pytest -v -s -rs tests/test_slurm.py 2>&1 | tee tests/slurm/test-slurm.log'
+
 clean:
 	rm -rf build floerheo/lammps_plugins .snakemake

@@ -13,6 +13,8 @@ dependencies:
       - lammps[mpi]==2025.7.22.4.0
       - mpich==5.0.2
       - snakemake==9.27.1
+      - snakemake-executor-plugin-slurm==2.8.0
+      - snakemake-executor-plugin-slurm-jobstep==0.6.1
       - numpy==2.4.6
       - scipy==1.17.1
       - pandas==3.1.2

@@ -1,5 +1,6 @@
 """The conda environment lists the same packages and pins as the pip requirements."""
 
+import importlib.metadata
 import re
 
 import yaml
@@ -23,6 +24,15 @@ def test_conda_env_matches_requirements():
     conda_pip = [d for d in env["dependencies"] if isinstance(d, dict)][0]["pip"]
     assert _pins(conda_pip) == pip
     assert pip["lammps[mpi]"] == "2025.7.22.4.0"
+    # The SLURM executor of profiles/slurm, for Snakemake 9 (the pin tests/test_slurm.py ran with).
+    assert pip["snakemake-executor-plugin-slurm"] == "2.8.0"
+
+
+def test_environment_has_the_pinned_versions():
+    """What runs the tests is what envs/ pins (a stale environment: `make setup` reinstalls)."""
+    pins = _pins((REPO / "envs" / "requirements.txt").read_text().splitlines())
+    installed = {name: importlib.metadata.version(re.sub(r"\[.*\]", "", name)) for name in pins}
+    assert installed == pins
 
 
 def test_requirements_are_all_pinned():
