@@ -1,4 +1,6 @@
 # Shared helpers: the validated configuration, the run groups and the paths.
+import os
+
 from floerheo import config as floerheo_config
 from floerheo import stages as floerheo_stages
 
@@ -10,6 +12,17 @@ GROUPS = floerheo_config.run_groups(CFG)
 VERSIONS = sorted(set(CFG["sweep"]["version"]))
 FLOE_SETS = sorted({g.floe_set for g in GROUPS})
 ENV = "../envs/environment.yaml"
+
+
+def mpi_launcher(tasks):
+    """The `mpi` resource of a LAMMPS job of `tasks` ranks: None (no resource) for one rank,
+    which needs no launcher (and the SLURM executor refuses MPI jobs of one task); inside a
+    SLURM allocation srun with PMI-2 (tools/slurm/srun-pmi2), else MPICH's mpiexec."""
+    if tasks == 1:
+        return None
+    if "SLURM_JOB_ID" in os.environ:
+        return os.path.join(workflow.basedir, "tools", "slurm", "srun-pmi2")
+    return "mpiexec"
 
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"

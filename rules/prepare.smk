@@ -9,7 +9,7 @@ rule prepare:
     log:
         f"{RESULTS}/logs/prepare/alpha~{{alpha}}/beta~{{beta}}.log",
     resources:
-        mpi="mpiexec",
+        mpi=mpi_launcher(CFG["run"]["mpi_tasks"]),
         tasks=CFG["run"]["mpi_tasks"],
     conda:
         ENV

@@ -10,7 +10,7 @@ rule shear:
         lammps=f"{RESULTS}/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}/log.lammps",
         rule=f"{RESULTS}/logs/shear/alpha~{{alpha}}/beta~{{beta}}/p~{{p}}/version~{{version}}.log",
     resources:
-        mpi="mpiexec",
+        mpi=mpi_launcher(CFG["run"]["mpi_tasks"]),
         tasks=CFG["run"]["mpi_tasks"],
     conda:
         ENV

@@ -6,4 +6,4 @@ stages.log_to(snakemake.log.rule)
 cfg = config.validate(snakemake.config)
 stages.shear_run(cfg, stages.group_from_wildcards(snakemake.wildcards), snakemake.input.floes, snakemake.input.fsd,
                  snakemake.input.data, Path(snakemake.output[0]).parent, snakemake.log.lammps,
-                 snakemake.resources.tasks, snakemake.resources.mpi)
+                 snakemake.resources.tasks, snakemake.resources.get("mpi", "mpiexec"))
