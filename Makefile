@@ -77,7 +77,7 @@ crosscheck: setup
 	$(BIN)/python bench/crosscheck/run.py
 
 # A single-node SLURM cluster on this machine (root; installs the Debian packages if
-# missing), and the workflow run through profiles/slurm on it. Not in CI (~6 min).
+# missing), and the workflow run through profiles/slurm on it. Not in CI (~8 min).
 .PHONY: slurm-up slurm-down test-slurm
 slurm-up:
 	tools/slurm/slurm-up.sh

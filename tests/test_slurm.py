@@ -140,13 +140,14 @@ def _mpi_ranks(lammps_log: Path) -> int:
 
 def test_smallest_sweep_through_slurm_equals_local(tmp_path):
     """.test/config.yaml (one MPI rank a LAMMPS run): every job through sbatch and srun."""
-    _run(tmp_path / "local", "local", TEST_CONFIG)
+    local_out = _run(tmp_path / "local", "local", TEST_CONFIG)
     out = _run(tmp_path / "slurm", "slurm", TEST_CONFIG)
     jobs = _slurm_jobs(out)
     _print_jobs("smallest sweep (.test/config.yaml, run.mpi_tasks = 1) through profiles/slurm:", jobs)
-    rules = sorted(job["rule"] for job in jobs.values())
-    assert rules == sorted(["floes", "prepare", "shear", "shear", "reduce", "reduce", "collect",
-                            "fit", "fit", "figures", "figures"])
+    # Every job the local run ran went to SLURM, but the target rule `all` (nothing to run).
+    local_jobs = [rule for rule in re.findall(r"^localrule (\w+):", local_out, re.M) if rule != "all"]
+    assert sorted(job["rule"] for job in jobs.values()) == sorted(local_jobs)
+    assert {"prepare", "shear"} <= set(local_jobs)
     for job_id, job in jobs.items():
         # One task each (the one-rank LAMMPS jobs included), run in the srun step the executor starts.
         assert job["batch"] and job["state"] == "COMPLETED" and job["tasks"] == 1, (job_id, job)
