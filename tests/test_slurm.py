@@ -47,6 +47,10 @@ def _slurmd_log() -> Path | None:
     if shutil.which("sinfo") is None:
         return None
     try:
+        # scontrol ping answers at once when no controller runs (sinfo retries for seconds).
+        ping = subprocess.run(["scontrol", "ping"], capture_output=True, text=True, timeout=20)
+        if "is UP" not in ping.stdout:
+            return None
         states = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=20)
         conf = subprocess.run(["scontrol", "show", "config"], capture_output=True, text=True, timeout=20)
     except subprocess.TimeoutExpired:
