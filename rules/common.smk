@@ -1,5 +1,6 @@
 # Shared helpers: the validated configuration, the run groups, the paths, and what each
 # stage depends on (its config knobs as params, its code and decks as inputs).
+import os
 from pathlib import Path
 
 from floerheo import config as floerheo_config
@@ -19,6 +20,17 @@ VERSIONS = sorted(set(CFG["sweep"]["version"]))
 FLOE_SETS = sorted({g.floe_set for g in GROUPS})
 ENV = "../envs/environment.yaml"
 SCRIPTS = Path(workflow.basedir) / "rules" / "scripts"
+
+
+def mpi_launcher(tasks):
+    """The `mpi` resource of a LAMMPS job of `tasks` ranks: None (no resource) for one rank,
+    which needs no launcher (and the SLURM executor refuses MPI jobs of one task); inside a
+    SLURM allocation srun with PMI-2 (tools/slurm/srun-pmi2), else MPICH's mpiexec."""
+    if tasks == 1:
+        return None
+    if "SLURM_JOB_ID" in os.environ:
+        return os.path.join(workflow.basedir, "tools", "slurm", "srun-pmi2")
+    return "mpiexec"
 
 
 GROUP = "alpha~{alpha}/beta~{beta}/p~{p}/version~{version}"

@@ -19,7 +19,7 @@ for mode in MODES:
             lammps=f"{RESULTS}/shear/mode~{mode}/{GROUP}/log.lammps",
             rule=f"{RESULTS}/logs/shear/mode~{mode}/{GROUP}.log",
         resources:
-            mpi="mpiexec",
+            mpi=mpi_launcher(CFG["run"]["mpi_tasks"]),
             tasks=CFG["run"]["mpi_tasks"],
         conda:
             ENV
