@@ -11,7 +11,7 @@ srun inside that job). A one-rank job has no `mpi` resource, so the executor wra
 `srun -n1`; a two-rank job has one, and its rule starts LAMMPS with tools/slurm/srun-pmi2.
 
 Not covered yet (it needs checkpoints in the shear run): a shear job given a time limit
-shorter than its run (e.g. `--set-resources shear:runtime=1 --retries 1`) is signalled by
+shorter than its run (e.g. `--set-resources shear_wall:runtime=1 --retries 1`) is signalled by
 SLURM (SIGTERM, then SIGKILL KillWait = 30 s later: tools/slurm/slurm-up.sh), writes its
 checkpoint, is resubmitted and finishes from it with the same rows as an uninterrupted run.
 A test of that belongs here, built on `_run` and `_slurm_jobs` below.
@@ -151,7 +151,7 @@ def test_smallest_sweep_through_slurm_equals_local(tmp_path):
     # Every job the local run ran went to SLURM, but the target rule `all` (nothing to run).
     local_jobs = [rule for rule in re.findall(r"^localrule (\w+):", local_out, re.M) if rule != "all"]
     assert sorted(job["rule"] for job in jobs.values()) == sorted(local_jobs)
-    assert {"prepare", "shear"} <= set(local_jobs)
+    assert {"prepare", "shear_wall"} <= set(local_jobs)
     for job_id, job in jobs.items():
         # One task each (the one-rank LAMMPS jobs included), run in the srun step the executor starts.
         assert job["batch"] and job["state"] == "COMPLETED" and job["tasks"] == 1, (job_id, job)
