@@ -4,6 +4,7 @@
    is declared here with the layout documented in the LAMMPS manual
    ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
+#include "bond_floe_joint.h"
 #include "fix_floe_drag.h"
 
 using namespace LAMMPS_NS;
@@ -35,6 +36,11 @@ static Fix *floe_drag_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixFloeDrag(lmp, argc, argv);
 }
 
+static Bond *floe_joint_creator(LAMMPS *lmp)
+{
+  return new BondFloeJoint(lmp);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
@@ -47,5 +53,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.author = "floerheo developers";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_drag_creator;
   plugin.handle = handle;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "bond";
+  plugin.name = "floe/joint";
+  plugin.info = "floerheo breakable Coulomb joint between frozen-together floes";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &floe_joint_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -1,0 +1,112 @@
+"""The frozen joint between two floes and what Coulomb failure theory predicts for it.
+
+The same law as ``bond_style floe/joint`` (lmp_plugins/bond_floe_joint.h), in the
+variables of the spec (section 2), per unit joint area (thickness h x length L):
+
+    sigma_n = k_n delta_n   (Pa, tension > 0; delta_n the opening, m)
+    tau     = k_s delta_s   (Pa; delta_s the slip, m)
+    W       = (k_n delta_n^2 + k_s delta_s^2) / 2      (J m^-2)
+
+A joint breaks on the Coulomb envelope |tau| = mu (sigma_t - sigma_n), whose tip
+sigma_n = sigma_t is the tensile failure (a lead), or on the compressive cap
+sigma_n = -sigma_c (a ridge). The envelope in displacements is the spec's
+delta_s = mu (sigma_t - k_n delta_n) / k_s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# Failure-mode codes written by the plugin for each broken joint.
+MODES = {1: "tension", 2: "compression", 3: "shear_opening", 4: "shear_closing"}
+
+
+def shear_stiffness(k_n_pa_m: float, nu: float) -> float:
+    """k_s = k_n / (2 (1 + nu)): the ratio of shear to Young's modulus, the spec's choice."""
+    return k_n_pa_m / (2.0 * (1.0 + nu))
+
+
+@dataclass(frozen=True)
+class JointLaw:
+    k_n: float        # normal stiffness [Pa m^-1]
+    k_s: float        # shear stiffness [Pa m^-1]
+    sigma_t: float    # tensile strength [Pa]
+    sigma_c: float    # compressive strength [Pa]
+    mu: float         # Coulomb friction of the joint [-]
+
+    def fails(self, delta_n_m, delta_s_m, strength: float = 1.0):
+        """Whether a joint at these displacements has failed (the plugin's test)."""
+        sn, tau = self.k_n * np.asarray(delta_n_m), self.k_s * np.abs(delta_s_m)
+        return (sn <= -strength * self.sigma_c) | (tau >= self.mu * (strength * self.sigma_t - sn))
+
+    def mode(self, delta_n_m: float, delta_s_m: float) -> str:
+        """The failure mode the plugin records for a joint that fails here."""
+        if self.k_n * delta_n_m <= -self.sigma_c:
+            return "compression"
+        if delta_n_m > 0.0:
+            return "tension" if abs(delta_s_m) < delta_n_m else "shear_opening"
+        return "shear_closing"
+
+    def critical_displacement(self, beta_rad: float) -> float:
+        """Length lambda (m) of the straight path (delta_n, delta_s) = lambda (cos beta, sin beta)
+        at which the joint fails: beta = 0 tension, pi/2 pure shear, pi compression."""
+        c, s = math.cos(beta_rad), abs(math.sin(beta_rad))
+        candidates = []
+        coulomb = self.k_s * s + self.mu * self.k_n * c    # > 0 where the ray meets the envelope
+        if coulomb > 0.0:
+            candidates.append(self.mu * self.sigma_t / coulomb)
+        if c < 0.0:
+            candidates.append(self.sigma_c / (-self.k_n * c))
+        return min(candidates)
+
+    def work(self, delta_n_m, delta_s_m):
+        """Elastic work of a unit-area joint, W = (k_n delta_n^2 + k_s delta_s^2) / 2 [J m^-2]."""
+        return 0.5 * (self.k_n * np.asarray(delta_n_m) ** 2 + self.k_s * np.asarray(delta_s_m) ** 2)
+
+    def favoured_mode(self) -> tuple[float, float]:
+        """(delta_n, delta_s) of least failure work on the Coulomb envelope [m]:
+        delta_n = mu^2 sigma_t / (k_s + mu^2 k_n); delta_s = mu (sigma_t - k_n delta_n) / k_s.
+        With k_s = k_n / (2 (1 + nu)) this is the spec's
+        delta_n_min = 2 (1 + nu) mu^2 / (1 + 2 (1 + nu) mu^2) sigma_t / k_n, delta_s_min = delta_n_min / mu."""
+        dn = self.mu ** 2 * self.sigma_t / (self.k_s + self.mu ** 2 * self.k_n)
+        return dn, self.mu * (self.sigma_t - self.k_n * dn) / self.k_s
+
+
+def favoured_mode_spec(sigma_t_pa: float, k_n_pa_m: float, mu: float, nu: float) -> tuple[float, float]:
+    """The spec's closed form of the least-work failure (shear rupture with opening) [m]."""
+    a = 2.0 * (1.0 + nu) * mu ** 2
+    dn = a / (1.0 + a) * sigma_t_pa / k_n_pa_m
+    return dn, dn / mu
+
+
+def conjugate_angle_rad(mu: float) -> float:
+    """theta with tan(2 theta) = 1 / mu: the angle of each conjugate failure line to the
+    principal compressive axis (spec section 2; 29.5 deg for mu = 0.6)."""
+    return 0.5 * math.atan(1.0 / mu)
+
+
+def critical_confinement(mu: float) -> float:
+    """R_c = (sqrt(mu^2 + 1) - mu) / (sqrt(mu^2 + 1) + mu): above this confinement ratio
+    sigma_1 / sigma_2 brittle compressive shear failure stops (0.32 for mu = 0.6)."""
+    q = math.sqrt(mu ** 2 + 1.0)
+    return (q - mu) / (q + mu)
+
+
+def displacements(x1, y1, phi1, x2, y2, phi2, r1, r2, ref):
+    """Opening and slip (m) of the joint from floe 1 to floe 2, as the plugin computes them.
+
+    ref = (r0, psi0, phi1_0, phi2_0): centre distance, bond angle and floe angles (rad)
+    when the joint formed. Arms a_k = r0 r_k / (r1 + r2) put the joint point between the
+    floes; delta_s = -(a1 sin(phi1 - dpsi) + a2 sin(phi2 - dpsi)) vanishes in any rigid motion.
+    """
+    r0, psi0, p10, p20 = ref
+    dx, dy = np.asarray(x2) - x1, np.asarray(y2) - y1
+    dpsi = np.angle(np.exp(1j * (np.arctan2(dy, dx) - psi0)))
+    a1 = r0 * r1 / (r1 + r2)
+    a2 = r0 - a1
+    delta_n = np.hypot(dx, dy) - r0
+    delta_s = -(a1 * np.sin(np.asarray(phi1) - p10 - dpsi) + a2 * np.sin(np.asarray(phi2) - p20 - dpsi))
+    return delta_n, delta_s
