@@ -1,0 +1,80 @@
+"""Figures of the granularisation experiment, one per measurement, over the wind sweep."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from ..figures import _save  # noqa: E402
+from . import aggregates  # noqa: E402
+
+
+def crack_angles(runs: list[tuple[float, Path]], path) -> None:
+    """Histogram of early shear-rupture crack angles from the compressive axis, one panel per
+    wind stress, with the conjugate angles +-theta (tan 2 theta = 1 / mu)."""
+    fig, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs), 3.4), squeeze=False, sharey=True)
+    for ax, (tau, reduced) in zip(axes[0], runs):
+        hist = pd.read_csv(reduced / "cracks.csv")
+        summary = json.loads((reduced / "summary.json").read_text())["cracks"]
+        centres = 0.5 * (hist["angle_lo_deg"] + hist["angle_hi_deg"])
+        width = hist["angle_hi_deg"] - hist["angle_lo_deg"]
+        ax.bar(centres, hist["count_shear"], width=width, color="tab:blue", alpha=0.8, label="shear ruptures")
+        ax.step(hist["angle_hi_deg"], hist["count_tension"], color="tab:orange", where="pre", label="tension (leads)")
+        theta = summary["conjugate_angle_deg"]
+        for sign in (-1, 1):
+            ax.axvline(sign * theta, color="k", ls="--", lw=1)
+        for key in ("mode_pos_deg", "mode_neg_deg"):
+            if np.isfinite(summary["shear"][key]):
+                ax.axvline(summary["shear"][key], color="tab:red", lw=1.5)
+        ax.set_title(f"wind {tau:g} Pa: {summary['n_early']} early breaks, R = {summary['confinement_ratio']:.2f}",
+                     fontsize=9)
+        ax.set_xlabel("crack angle from compressive axis [deg]")
+        ax.set_xlim(-90, 90)
+    axes[0][0].set_ylabel("broken joints")
+    axes[0][0].plot([], [], "k--", lw=1, label="conjugate lines, tan 2θ = 1/μ")
+    axes[0][0].plot([], [], color="tab:red", lw=1.5, label="measured peaks")
+    axes[0][0].legend(fontsize=7)
+    _save(fig, path)
+
+
+def aggregate_areas(runs: list[tuple[float, Path]], domain_area_m2: float, path) -> None:
+    """Cumulative aggregate-area distribution F_A of drifting aggregates, with the power-law fits."""
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for tau, reduced in runs:
+        agg = pd.read_csv(reduced / "aggregates.csv")
+        fit = json.loads((reduced / "summary.json").read_text())["aggregates"]["fit"]
+        a, f = aggregates.cumulative_distribution(agg.loc[~agg["landfast"], "area_m2"] / 1e6, domain_area_m2 / 1e6)
+        line, = ax.loglog(a, f, "o-", ms=3, label=f"{tau:g} Pa: k = {fit['exponent_k']:.2f} ({fit['status'][:15]})")
+        if np.isfinite(fit["exponent_k"]):
+            lo, hi = (v / 1e6 for v in fit["area_range_m2"])
+            xs = np.geomspace(lo, hi, 10)
+            ref = np.interp(np.log(lo), np.log(a[::-1]), np.log(f[::-1]))
+            ax.loglog(xs, np.exp(ref) * (xs / lo) ** -fit["exponent_k"], "--", color=line.get_color())
+    ax.set_xlabel("aggregate area A [km²]")
+    ax.set_ylabel("F_A: aggregates of area ≥ A per km²")
+    ax.legend(fontsize=7)
+    _save(fig, path)
+
+
+def failure_modes(table: pd.DataFrame, path) -> None:
+    """Failure-mode fractions against the wind stress."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    bottom = np.zeros(len(table))
+    labels = [str(v) for v in table["wind_stress_Pa"]]
+    for mode, colour in (("tension", "tab:orange"), ("shear_opening", "tab:blue"), ("shear_closing", "tab:cyan"),
+                         ("compression", "tab:red")):
+        values = table[f"fraction_{mode}"].to_numpy()
+        ax.bar(labels, values, bottom=bottom, color=colour, label=mode)
+        bottom += values
+    ax.set_xlabel("peak wind stress [Pa]")
+    ax.set_ylabel("fraction of broken joints")
+    ax.set_title("least-work mode: shear with opening", fontsize=9)
+    ax.legend(fontsize=7)
+    _save(fig, path)
