@@ -19,7 +19,7 @@ SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "granularisat
 EXPERIMENT = "granularisation"
 MIN_FLOES_ACROSS = 5          # fewer floes across the pack cannot show a crack pattern
 MAX_FLOES = 200_000           # the Poisson-disc placement is Python: ~1 min per 10^5 floes
-POISSON_DISC_DENSITY = 0.69   # floes per spacing^2 of a Bridson sample (measured)
+POISSON_DISC_DENSITY = 0.63   # floes per spacing^2 of a Bridson sample (measured: 0.62-0.65)
 
 
 def is_granularisation(raw) -> bool:

@@ -31,31 +31,33 @@ def poisson_disc(width_m: float, height_m: float, spacing_m: float, rng: np.rand
     """Points in [0, width] x [0, height] at least ``spacing_m`` apart (Bridson 2007), shape (N, 2)."""
     cell = spacing_m / math.sqrt(2.0)
     nx, ny = int(math.ceil(width_m / cell)), int(math.ceil(height_m / cell))
-    grid = -np.ones((nx, ny), dtype=int)
-    points = [rng.uniform((0.0, 0.0), (width_m, height_m))]
-    grid[int(points[0][0] / cell), int(points[0][1] / cell)] = 0
-    active = [0]
+    grid = -np.ones((nx, ny), dtype=int)    # at most one point per cell of side a / sqrt 2
+    points = np.empty((nx * ny, 2))
+    points[0] = rng.uniform((0.0, 0.0), (width_m, height_m))
+    grid[int(points[0, 0] / cell), int(points[0, 1] / cell)] = 0
+    n, active = 1, [0]
     while active:
-        k = active[rng.integers(len(active))]
+        slot = int(rng.integers(len(active)))
+        k = active[slot]
         radius = spacing_m * np.sqrt(rng.uniform(1.0, 4.0, attempts))    # annulus [a, 2a], area-uniform
         angle = rng.uniform(0.0, 2.0 * math.pi, attempts)
-        found = False
         for cand in points[k] + np.column_stack([radius * np.cos(angle), radius * np.sin(angle)]):
             if not (0.0 <= cand[0] < width_m and 0.0 <= cand[1] < height_m):
                 continue
             i, j = int(cand[0] / cell), int(cand[1] / cell)
             near = grid[max(i - 2, 0):i + 3, max(j - 2, 0):j + 3]
             near = near[near >= 0]
-            if near.size and np.min(np.hypot(*(np.asarray(points)[near] - cand).T)) < spacing_m:
+            if near.size and np.min(np.hypot(*(points[near] - cand).T)) < spacing_m:
                 continue
-            grid[i, j] = len(points)
-            points.append(cand)
-            active.append(len(points) - 1)
-            found = True
+            grid[i, j] = n
+            points[n] = cand
+            active.append(n)
+            n += 1
             break
-        if not found:
-            active.remove(k)
-    return np.asarray(points)
+        else:    # no room left around point k
+            active[slot] = active[-1]
+            active.pop()
+    return points[:n].copy()
 
 
 @dataclass

@@ -1,0 +1,39 @@
+"""Aggregates of intact joints and their area distribution (floerheo/granularisation/aggregates.py)."""
+
+import numpy as np
+import pandas as pd
+from numpy.testing import assert_allclose
+
+from floerheo.granularisation import aggregates
+
+
+def test_components_of_a_known_graph():
+    bonds = pd.DataFrame({"id_i": [1, 2, 4, 6, 7], "id_j": [2, 3, 5, 7, 8]})
+    breaks = pd.DataFrame({"id_i": [7], "id_j": [6]})    # either order names the joint
+    intact = aggregates.intact_joints(bonds, breaks)
+    assert len(intact) == 4
+    lab = aggregates.labels(9, intact)
+    groups = sorted(sorted(np.flatnonzero(lab == v) + 1) for v in np.unique(lab))
+    assert groups == [[1, 2, 3], [4, 5], [6], [7, 8], [9]]
+    floes = pd.DataFrame({"x_m": np.arange(9.0), "y_m": np.zeros(9), "r_m": np.ones(9), "kind": [1] * 8 + [2]})
+    table = aggregates.table(floes, intact, concentration=0.5)
+    assert table["n_floes"].tolist()[0] == 3
+    assert_allclose(table["area_m2"].sum(), 9 * np.pi / 0.5)
+    assert table.loc[table["landfast"], "n_floes"].tolist() == [1]
+    assert_allclose(table.loc[0, "x_m"], 1.0)
+
+
+def test_power_law_fit_recovers_a_pareto_exponent():
+    """Areas drawn from P(A > a) = (a / a_min)^-k have F_A ~ A^-k."""
+    rng = np.random.default_rng(4)
+    k_true, a_min = 0.8, 1.0e6
+    areas = a_min * rng.uniform(size=3000) ** (-1.0 / k_true)
+    fit = aggregates.power_law_fit(areas, 1.0e12, a_min, rng, n_boot=200)
+    assert fit["status"] == "ok"
+    assert fit["k_ci95"][0] < k_true < fit["k_ci95"][1]
+    assert_allclose(fit["exponent_k"], k_true, rtol=0.1)
+
+
+def test_too_few_aggregates_are_not_a_fit():
+    fit = aggregates.power_law_fit(np.array([1e6, 2e6, 3e6]), 1e12, 1e6)
+    assert fit["status"].startswith("not constrained")
