@@ -33,6 +33,17 @@ $(PLUGIN): $(STAMP) $(PLUGIN_SOURCES)
 
 demo: setup
 	$(BIN)/snakemake --profile profiles/local --cores $(CORES)
+	$(MAKE) demo-granularisation
+
+# The granularisation experiment (config/granularisation.yaml: ~400 frozen floes, 3 winds, ~1 min).
+.PHONY: demo-granularisation bench-granularisation
+demo-granularisation: setup
+	$(BIN)/snakemake -s rules/granularisation/Snakefile --profile profiles/local --cores $(CORES) \
+	  --configfile config/granularisation.yaml
+
+# Full size (config/granularisation_full.yaml, 400 x 400 km) and the confinement sweep; rewrites bench/granularisation/README.md.
+bench-granularisation: setup
+	$(BIN)/python bench/granularisation/run.py
 
 test: setup
 	$(BIN)/python -m pytest -q

@@ -8,6 +8,6 @@ domain:
   coast_width_m: 6000
   margin_m: 20000
 wind:
-  stress_Pa: [1.0]
+  stress_Pa: [2.0]
   ramp_s: 10000
   hold_s: 2000
