@@ -1,6 +1,7 @@
 """Energy bookkeeping of a breaking frozen pack (bond_style floe/joint, spec section 2)."""
 
 import numpy as np
+import pytest
 import pandas as pd
 from numpy.testing import assert_allclose
 
@@ -32,8 +33,8 @@ def test_energy_closes_while_joints_break(tmp_path):
     energy the broken joints held (their records) stays at its initial value.
 
     A joint that breaks in step s loses the second half of that step's kick, an error of about
-    F v dt / 2 per break: the balance closes to first order in dt (measured 3.9e-3 at dt = 0.5 s,
-    1/280 of the lightest joint period, and 9.5e-4 at 0.125 s, with ~30 breaks). The floes move a
+    F v dt / 2 per break: the balance closes to first order in dt (measured 4.2e-3 at dt = 0.5 s,
+    1/280 of the lightest joint period, and 1.0e-3 at 0.125 s, with 30 of 119 joints broken). The floes move a
     few metres, far less than their gaps, so no contact (whose spring energy LAMMPS does not tally)
     forms."""
     p = pack.build_pack(40e3, 30e3, 4e3, np.random.default_rng(5))
@@ -41,3 +42,23 @@ def test_energy_closes_while_joints_break(tmp_path):
     fine = _energy_error(tmp_path / "fine", p, 0.125)
     assert fine < 1.5e-3
     assert 3.0 < coarse / fine < 5.0    # first order in dt: it closes as dt -> 0
+
+
+@pytest.mark.mpi
+def test_same_breaks_on_two_mpi_ranks(tmp_path):
+    """Joints live on one floe and migrate with it: 2 ranks break the same joints at the same steps."""
+    p = pack.build_pack(40e3, 30e3, 4e3, np.random.default_rng(5))
+    tables = []
+    for ranks in (1, 2):
+        d = tmp_path / f"n{ranks}"
+        d.mkdir()
+        pack.write_data(d / "pack.data", p, 920.0, 10e3)
+        run_lmp(DECKS / "breaking_pack.lmp", d,
+                {"h": 1.0, "joint_k_n": 5.0e3, "joint_sigma_t": 2.0e4, "joint_sigma_c": 2.0e5, "joint_zeta": 0.0,
+                 "joint_weibull_m": 4, "stiffness_scale": 2.0e-3, "dt": 0.5, "n_steps": 4000, "n_out": 100},
+                mpi_tasks=ranks)
+        tables.append(read_breaks(d / "breaks.txt"))
+    one, two = tables
+    assert len(one) >= 10
+    assert one[["step", "id_i", "id_j", "mode"]].equals(two[["step", "id_i", "id_j", "mode"]])
+    assert_allclose(one["energy_J"], two["energy_J"], rtol=1e-9)
