@@ -44,3 +44,24 @@ def test_modes_find_two_conjugate_peaks_with_their_errors():
     assert abs(m["mode_pos_deg"] - 29.5) < 3 * m["mode_pos_se_deg"] + 0.25
     assert abs(m["mode_neg_deg"] + 29.5) < 3 * m["mode_neg_se_deg"] + 0.25
     assert 0.3 < m["mode_pos_se_deg"] < 3.0    # ~ spread / sqrt(n), not zero
+
+
+def test_homogeneous_failure_stress_diverges_at_the_critical_confinement():
+    """Scanning joint orientations numerically gives the closed form, and the shear failure
+    stress grows without bound as R -> R_c."""
+    law = joints.JointLaw(5e3, 5e3 / 2.66, 2e4, 1e9, 0.6)
+    for r in (0.0, 0.1, 0.25):
+        alpha = np.linspace(0.0, np.pi / 2, 200001)
+        c, s = np.cos(alpha), np.sin(alpha)
+        # sigma_2 at which each orientation fails: tau = mu (sigma_t - sigma_n)
+        denom = (1 - r) * s * c - law.mu * (c ** 2 + r * s ** 2)
+        with np.errstate(divide="ignore"):
+            need = np.where(denom > 0, law.mu * law.sigma_t / denom, np.inf)
+        sigma, mode, crack = joints.homogeneous_failure_stress(r, law)
+        assert mode == "shear"
+        assert_allclose(sigma, need.min(), rtol=1e-8)
+        assert_allclose(90.0 - np.degrees(alpha[np.argmin(need)]), crack, atol=1e-3)
+    r_c = joints.critical_confinement(0.6)
+    assert joints.homogeneous_failure_stress(r_c - 1e-6, law)[0] > 1e4 * law.sigma_t
+    capped = joints.JointLaw(5e3, 5e3 / 2.66, 2e4, 2e5, 0.6)
+    assert joints.homogeneous_failure_stress(0.3, capped)[1] == "compression"

@@ -110,3 +110,22 @@ def displacements(x1, y1, phi1, x2, y2, phi2, r1, r2, ref):
     delta_n = np.hypot(dx, dy) - r0
     delta_s = -(a1 * np.sin(np.asarray(phi1) - p10 - dpsi) + a2 * np.sin(np.asarray(phi2) - p20 - dpsi))
     return delta_n, delta_s
+
+
+def homogeneous_failure_stress(confinement: float, law: JointLaw) -> tuple[float, str, float]:
+    """Compressive stress sigma_2 [Pa] at which the first joint of a pack under homogeneous
+    biaxial compression (sigma_1 = R sigma_2 across it) fails, its mode, and the angle of that
+    joint's crack from the compressive axis [deg], for joints of every orientation.
+
+    A joint whose normal makes alpha with the compressive axis carries
+    sigma_n = -sigma_2 (cos^2 alpha + R sin^2 alpha), tau = sigma_2 (1 - R) sin alpha cos alpha;
+    Coulomb failure is first reached at tan(2 alpha) = -1 / mu (the crack at theta, tan 2 theta =
+    1 / mu, whatever R), at sigma_2 = 2 mu sigma_t / ((1 - R) sqrt(1 + mu^2) - mu (1 + R)), which
+    diverges at R_c; the compressive cap fails the joints across the axis at sigma_2 = sigma_c.
+    This is the joint-level theory; a disc network concentrates stress on some joints."""
+    mu = law.mu
+    q = (1.0 - confinement) * math.sqrt(1.0 + mu ** 2) - mu * (1.0 + confinement)
+    shear = 2.0 * mu * law.sigma_t / q if q > 0.0 else math.inf
+    if shear < law.sigma_c:
+        return shear, "shear", math.degrees(conjugate_angle_rad(mu))
+    return law.sigma_c, "compression", 90.0

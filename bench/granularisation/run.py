@@ -1,0 +1,159 @@
+"""The granularisation experiment at full size and its confinement sweep.
+
+1. The wind sweep of config/granularisation_full.yaml (~6200 frozen floes of ~4 km over
+   400 x 400 km) through its Snakemake workflow; its table and figures are copied here.
+2. A confinement sweep: a 100 x 100 km frozen pack of equal-strength joints squeezed
+   biaxially at sigma_1 / sigma_2 = R (floerheo.granularisation.confinement), against
+   the joint-level Coulomb theory and R_c.
+Writes README.md, confinement.csv, confinement.png and the copied figures.
+
+    .venv/bin/python bench/granularisation/run.py [--reuse]       (make bench-granularisation)
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+sys.path.insert(0, str(HERE.parent))
+
+from common import loop_times, write_markdown  # noqa: E402
+
+from floerheo.granularisation import config as gconfig  # noqa: E402
+from floerheo.granularisation import confinement, joints, pack  # noqa: E402
+
+FULL = REPO / "config" / "granularisation_full.yaml"
+CONFINEMENTS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+FIGURES = ["crack_angles.png", "aggregate_areas.png", "failure_modes.png"]
+
+
+def full_sweep(reuse: bool) -> tuple[pd.DataFrame, float, float]:
+    cfg = gconfig.load(FULL)
+    results = REPO / "results" / cfg["name"]
+    start = time.time()
+    if not (reuse and (results / "granularisation.csv").exists()):
+        subprocess.run([str(Path(sys.executable).parent / "snakemake"), "-s", str(REPO / "rules/granularisation/Snakefile"),
+                        "--profile", str(REPO / "profiles/local"), "--cores", "1", "--configfile", str(FULL)],
+                       cwd=REPO, check=True, env=dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}"))
+    wall = time.time() - start
+    lammps_s = sum(t for log in (results / "wind").glob("*/log.lammps") for t, _, _ in loop_times(log.read_text()))
+    for name in FIGURES:
+        shutil.copy(results / name, HERE / name)
+    return pd.read_csv(results / "granularisation.csv"), wall, lammps_s
+
+
+def confinement_sweep() -> tuple[pd.DataFrame, dict]:
+    cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
+    j = cfg["joints"]
+    law = joints.JointLaw(j["k_n_Pa_m"], gconfig.shear_stiffness_Pa_m(cfg), j["tensile_strength_Pa"],
+                          j["compressive_strength_Pa"], j["friction"])
+    p = pack.build_pack(100e3, 100e3, cfg["domain"]["floe_spacing_m"], np.random.default_rng(cfg["seed"]))
+    sigma_max, ramp = 2.0e5, 40000.0
+    variables = {"h": cfg["ice"]["thickness_m"], "rho": cfg["ice"]["density_kg_m3"], "joint_k_n": law.k_n,
+                 "joint_k_s": law.k_s, "joint_sigma_t": law.sigma_t, "joint_sigma_c": law.sigma_c,
+                 "joint_mu": law.mu, "joint_zeta": j["damping_ratio"], "joint_weibull_m": 0,
+                 "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": ramp, "sigma_max": sigma_max, "n_series": 200}
+    rows, cpu = [], 0.0
+    for r in CONFINEMENTS:
+        out = REPO / "results" / "bench_confinement" / f"R~{r:g}"
+        breaks = confinement.run(p, r, variables, out)
+        cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
+        rows.append(confinement.reduce(breaks, p, r, law, sigma_max / ramp, cfg["domain"]["floe_spacing_m"]))
+    table = pd.DataFrame(rows)
+    table.to_csv(HERE / "confinement.csv", index=False)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
+    for name in ("tension", "shear_opening", "shear_closing", "compression"):
+        a.plot(table["confinement"], table[f"fraction_{name}"], "o-", label=name)
+    r_c = joints.critical_confinement(law.mu)
+    for ax in (a, b):
+        ax.axvline(r_c, color="k", ls="--", lw=1)
+        ax.set_xlabel("confinement R = σ1/σ2")
+    a.set_ylabel("fraction of first interior breaks")
+    a.legend(fontsize=7)
+    b.semilogy(table["confinement"], table["sigma_2_first_interior_Pa"], "o-", label="DEM: first interior break")
+    b.semilogy(table["confinement"], table["sigma_2_theory_Pa"], "s--", label="homogeneous joint theory")
+    b.set_ylabel("σ2 [Pa]")
+    b.legend(fontsize=7)
+    fig.savefig(HERE / "confinement.png", dpi=120, bbox_inches="tight")
+    return table, {"n_floes": p.n_floes, "n_joints": int(len(p.bonds)), "lammps_s": cpu, "R_c": r_c}
+
+
+def _md_table(df: pd.DataFrame, columns: list[str], digits: int = 3) -> list[str]:
+    lines = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
+    for _, row in df.iterrows():
+        cells = [f"{row[c]:.{digits}g}" if isinstance(row[c], (float, np.floating)) else str(row[c]) for c in columns]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def main() -> None:
+    reuse = "--reuse" in sys.argv
+    full, wall, lammps_s = full_sweep(reuse)
+    conf, info = confinement_sweep()
+    cfg = gconfig.load(FULL)
+    pack_info = json.loads((REPO / "results" / cfg["name"] / "pack" / "pack.json").read_text())
+    lines = [
+        "# Granularisation benchmark",
+        "",
+        "Made by `make bench-granularisation` (`.venv/bin/python bench/granularisation/run.py`), on one core.",
+        "",
+        "## 1. Full size: `config/granularisation_full.yaml`",
+        "",
+        f"{pack_info['n_floes']} floes ({pack_info['n_coast']} land-fast), {pack_info['n_joints']} joints, mean "
+        f"diameter {pack_info['mean_diameter_m']:.0f} m, disc concentration {pack_info['disc_concentration']:.2f}, "
+        f"over 400 x 400 km; wind ramped over {cfg['wind']['ramp_s']:g} s and held {cfg['wind']['hold_s']:g} s. "
+        f"CPU time: {lammps_s:.0f} s of LAMMPS for the {len(full)} wind runs"
+        + (f" ({wall:.0f} s wall for the workflow)." if not reuse else "."),
+        "",
+        *_md_table(full, ["wind_stress_Pa", "n_breaks", "broken_fraction", "confinement_ratio", "n_early_shear",
+                          "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
+                          "crack_mode_neg_se_deg", "conjugate_angle_deg"]),
+        "",
+        *_md_table(full, ["wind_stress_Pa", "n_aggregates", "aggregate_exponent_k", "aggregate_k_ci95_lo",
+                          "aggregate_k_ci95_hi", "aggregate_fit_status"]),
+        "",
+        *_md_table(full, ["wind_stress_Pa", "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
+                          "fraction_compression", "dominant_mode"]),
+        "",
+        "![crack angles](crack_angles.png)",
+        "",
+        "![aggregate areas](aggregate_areas.png)",
+        "",
+        "![failure modes](failure_modes.png)",
+        "",
+        "## 2. Confinement sweep",
+        "",
+        f"A {info['n_floes']}-floe, {info['n_joints']}-joint frozen pack (100 x 100 km, equal joint strengths) "
+        f"squeezed by edge tractions, sigma_2 ramped to 200 kPa over 40 000 s, sigma_1 = R sigma_2; the first 40 "
+        f"breaks more than two floe spacings from an edge. R_c = {info['R_c']:.3f}. CPU time: "
+        f"{info['lammps_s']:.0f} s of LAMMPS.",
+        "",
+        *_md_table(conf, ["confinement", "sigma_2_first_interior_Pa", "sigma_2_theory_Pa", "theory_mode",
+                          "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
+                          "fraction_compression", "shear_near_conjugate", "crack_mode_pos_deg",
+                          "crack_mode_neg_deg"]),
+        "",
+        "`shear_near_conjugate`: the share of shear ruptures whose crack lies within 10 deg of +-theta "
+        f"({40 / 180:.3f} for uniformly spread cracks).",
+        "",
+        "![confinement](confinement.png)",
+    ]
+    write_markdown(HERE, lines)
+
+
+if __name__ == "__main__":
+    main()
