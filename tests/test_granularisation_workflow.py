@@ -19,7 +19,7 @@ COLUMNS = ["wind_stress_Pa", "n_floes", "n_joints", "n_breaks", "broken_fraction
            "crack_mode_neg_se_deg", "compressive_axis_deg", "confinement_ratio", "n_aggregates",
            "aggregate_exponent_k", "aggregate_k_ci95_lo", "aggregate_k_ci95_hi", "aggregate_fit_status",
            "fraction_tension", "fraction_compression", "fraction_shear_opening", "fraction_shear_closing",
-           "dominant_mode"]
+           "dominant_mode", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy", "k_mech_per_s"]
 
 
 def _snakemake(workdir, *args):
@@ -39,7 +39,7 @@ def test_smallest_granularisation_config_end_to_end(tmp_path):
     row = table.iloc[0]
     assert 0 < row["n_breaks"] < row["n_joints"]
     assert abs(sum(row[f"fraction_{m}"] for m in ("tension", "compression", "shear_opening", "shear_closing")) - 1) < 1e-12
-    for name in ("crack_angles.png", "aggregate_areas.png", "failure_modes.png"):
+    for name in ("crack_angles.png", "aggregate_areas.png", "failure_modes.png", "anisotropy.png"):
         assert (results / name).stat().st_size > 10_000
     run = results / "wind" / "wind~2"
     assert "bond_style  floe/joint" in (run / "log.lammps").read_text()

@@ -38,7 +38,7 @@ from floerheo.granularisation import confinement, joints, pack  # noqa: E402
 
 FULL = REPO / "config" / "granularisation_full.yaml"
 CONFINEMENTS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
-FIGURES = ["crack_angles.png", "aggregate_areas.png", "failure_modes.png"]
+FIGURES = ["crack_angles.png", "aggregate_areas.png", "failure_modes.png", "anisotropy.png"]
 
 
 def full_sweep(reuse: bool) -> tuple[pd.DataFrame, float, float]:
@@ -134,6 +134,11 @@ def main() -> None:
         "![aggregate areas](aggregate_areas.png)",
         "",
         "![failure modes](failure_modes.png)",
+        "",
+        *_md_table(full, ["wind_stress_Pa", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy",
+                          "k_mech_per_s"]),
+        "",
+        "![anisotropy](anisotropy.png)",
         "",
         "## 2. Confinement sweep",
         "",

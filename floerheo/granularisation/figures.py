@@ -78,3 +78,16 @@ def failure_modes(table: pd.DataFrame, path) -> None:
     ax.set_title("least-work mode: shear with opening", fontsize=9)
     ax.legend(fontsize=7)
     _save(fig, path)
+
+
+def anisotropy(runs: list[tuple[float, Path]], path) -> None:
+    """Anisotropy (eigenvalue difference) of the crack tensor A and of the intact-joint fabric over time."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for tau, reduced in runs:
+        table = pd.read_csv(reduced / "anisotropy.csv")
+        line, = ax.plot(table["time_s"] / 3600, table["A_anisotropy"], label=f"{tau:g} Pa: cracks A")
+        ax.plot(table["time_s"] / 3600, table["F_anisotropy"], "--", color=line.get_color(), label=f"{tau:g} Pa: joint fabric")
+    ax.set_xlabel("time [h]")
+    ax.set_ylabel("λ_max − λ_min (0 isotropic, 1 aligned)")
+    ax.legend(fontsize=7)
+    _save(fig, path)

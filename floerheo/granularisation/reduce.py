@@ -2,7 +2,8 @@
 
 Per run (results/<name>/reduced/wind~<tau>/): ``cracks.csv`` (crack-angle histogram of
 the early breaks), ``aggregates.csv`` (one row per aggregate), ``modes.csv`` (failure-
-mode counts and fractions, with the failure work), ``summary.json``. Collected over the
+mode counts and fractions, with the failure work), ``anisotropy.csv`` (crack tensor and
+joint fabric over time), ``summary.json``. Collected over the
 wind sweep: ``granularisation.csv``, one row per wind stress.
 """
 
@@ -16,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..lammps_run import write_atomically
-from . import aggregates, cracks, joints
+from . import aggregates, anisotropy, cracks, joints
 from .breaks import read_breaks
 
 
@@ -64,6 +65,11 @@ def reduce_run(cfg: dict, stress_pa: float, run_dir, floes_csv, bonds_csv, pack_
         else float(agg["area_m2"].min())
     fit = aggregates.power_law_fit(drifting["area_m2"].to_numpy(), domain_area, 2.0 * single_floe_area)
 
+    times = series["time"].to_numpy()[:: max(1, len(series) // 50)]
+    aniso = anisotropy.series(breaks, floes, bonds, times)
+    write_atomically(out_dir / "anisotropy.csv", aniso.to_csv(index=False))
+    last = aniso.iloc[-1]
+
     modes = mode_table(breaks)
     write_atomically(out_dir / "modes.csv", modes.to_csv(index=False))
     dominant = modes.loc[modes["count"].idxmax(), "mode"] if len(breaks) else "none"
@@ -73,6 +79,11 @@ def reduce_run(cfg: dict, stress_pa: float, run_dir, floes_csv, bonds_csv, pack_
                                                      if len(drifting) else math.nan, "fit": fit},
                "modes": {"fractions": dict(zip(modes["mode"], modes["fraction"])), "dominant": dominant,
                          "favoured_by_least_work": favoured_mode(cfg)},
+               "anisotropy": {"crack_anisotropy": float(last["A_anisotropy"]),
+                              "crack_direction_deg": float(last["A_direction_deg"]),
+                              "joint_fabric_anisotropy": float(last["F_anisotropy"]),
+                              "joint_fabric_direction_deg": float(last["F_direction_deg"]),
+                              "eap_relaxation": anisotropy.relaxation_rate(aniso)},
                "transient": "one realisation: crack angles and aggregates are of this pack and seed"}
     write_atomically(out_dir / "summary.json", json.dumps(summary, indent=2))
     return summary
@@ -93,7 +104,11 @@ def collect(summaries: list[dict]) -> pd.DataFrame:
                      "confinement_ratio": c["confinement_ratio"], "n_aggregates": a["n"],
                      "aggregate_exponent_k": a["fit"]["exponent_k"], "aggregate_k_ci95_lo": a["fit"]["k_ci95"][0],
                      "aggregate_k_ci95_hi": a["fit"]["k_ci95"][1], "aggregate_fit_status": a["fit"]["status"],
-                     **{f"fraction_{k}": v for k, v in m["fractions"].items()}, "dominant_mode": m["dominant"]})
+                     **{f"fraction_{k}": v for k, v in m["fractions"].items()}, "dominant_mode": m["dominant"],
+                     "crack_anisotropy": s["anisotropy"]["crack_anisotropy"],
+                     "crack_direction_deg": s["anisotropy"]["crack_direction_deg"],
+                     "joint_fabric_anisotropy": s["anisotropy"]["joint_fabric_anisotropy"],
+                     "k_mech_per_s": s["anisotropy"]["eap_relaxation"]["k_mech_per_s"]})
     return pd.DataFrame(rows).sort_values("wind_stress_Pa", ignore_index=True)
 
 
@@ -109,4 +124,5 @@ def collect_outputs(cfg: dict, summary_paths, table_path, figure_paths) -> pd.Da
     figures.crack_angles(runs, by_name["crack_angles.png"])
     figures.aggregate_areas(runs, cfg["domain"]["width_m"] * cfg["domain"]["height_m"], by_name["aggregate_areas.png"])
     figures.failure_modes(table, by_name["failure_modes.png"])
+    figures.anisotropy(runs, by_name["anisotropy.png"])
     return table

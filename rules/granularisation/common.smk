@@ -6,7 +6,7 @@ CFG = gran_config.validate(config)
 RESULTS = f"results/{CFG['name']}"
 WINDS = [gran_config.wind_folder(v) for v in CFG["wind"]["stress_Pa"]]
 ENV = "../../envs/environment.yaml"
-FIGURES = ["crack_angles.png", "aggregate_areas.png", "failure_modes.png"]
+FIGURES = ["crack_angles.png", "aggregate_areas.png", "failure_modes.png", "anisotropy.png"]
 
 
 wildcard_constraints:

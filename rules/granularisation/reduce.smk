@@ -1,5 +1,5 @@
 rule reduce:
-    """Crack angles, aggregates and failure modes of one wind run."""
+    """Crack angles, aggregates, failure modes and anisotropy of one wind run."""
     input:
         breaks=rules.wind.output.breaks,
         series=rules.wind.output.series,
@@ -10,6 +10,7 @@ rule reduce:
         cracks=f"{RESULTS}/reduced/wind~{{tau}}/cracks.csv",
         aggregates=f"{RESULTS}/reduced/wind~{{tau}}/aggregates.csv",
         modes=f"{RESULTS}/reduced/wind~{{tau}}/modes.csv",
+        anisotropy=f"{RESULTS}/reduced/wind~{{tau}}/anisotropy.csv",
         summary=f"{RESULTS}/reduced/wind~{{tau}}/summary.json",
     log:
         f"{RESULTS}/logs/reduce/wind~{{tau}}.log",
