@@ -150,12 +150,15 @@ double BondFloeJoint::equilibrium_distance(int /*type*/)
   return 0.0;
 }
 
-// The reference values of the joint between owned floe i1 and floe i2 (nullptr if not found).
+// The reference values of the intact joint between owned floe i1 and floe i2 (nullptr if
+// none). A broken joint keeps its slot with bond type 0; a joint refrozen later (fix
+// bond/create) takes a new slot, whose reference starts at zero and is set on first use.
 double *BondFloeJoint::joint_ref(int i1, int i2)
 {
   const tagint partner = atom->tag[i2];
   for (int m = 0; m < atom->num_bond[i1]; m++)
-    if (atom->bond_atom[i1][m] == partner) return &atom->darray[ref_index][i1][NREF * m];
+    if (atom->bond_atom[i1][m] == partner && atom->bond_type[i1][m] > 0)
+      return &atom->darray[ref_index][i1][NREF * m];
   return nullptr;
 }
 
@@ -252,8 +255,8 @@ void BondFloeJoint::compute(int eflag, int vflag)
       record_break(i1, i2, psi, dn, ds, sn, tau, s, mode, energy);
       nbroken++;
       bondlist[n][2] = 0;
-      for (int m = 0; m < atom->num_bond[i1]; m++)
-        if (atom->bond_atom[i1][m] == tag[i2]) atom->bond_type[i1][m] = 0;
+      const int slot = (int) ((ref - atom->darray[ref_index][i1]) / NREF);
+      atom->bond_type[i1][slot] = 0;
       continue;
     }
 
