@@ -44,6 +44,9 @@ def test_modes_find_two_conjugate_peaks_with_their_errors():
     assert abs(m["mode_pos_deg"] - 29.5) < 3 * m["mode_pos_se_deg"] + 0.25
     assert abs(m["mode_neg_deg"] + 29.5) < 3 * m["mode_neg_se_deg"] + 0.25
     assert 0.3 < m["mode_pos_se_deg"] < 3.0    # ~ spread / sqrt(n), not zero
+    assert m["bimodal"]
+    one_peak = cracks.modes_deg(cracks.fold_deg(rng.normal(0.0, 8.0, 800)), 5.0, rng)
+    assert not one_peak["bimodal"]    # cracks along the axis: each half peaks at its edge
 
 
 def test_homogeneous_failure_stress_diverges_at_the_critical_confinement():

@@ -16,7 +16,7 @@ SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
 SNAKEFILE = REPO / "rules" / "granularisation" / "Snakefile"
 COLUMNS = ["wind_stress_Pa", "n_floes", "n_joints", "n_breaks", "broken_fraction", "conjugate_angle_deg",
            "n_early_shear", "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
-           "crack_mode_neg_se_deg", "compressive_axis_deg", "confinement_ratio", "n_aggregates",
+           "crack_mode_neg_se_deg", "crack_bimodal", "compressive_axis_deg", "confinement_ratio", "n_aggregates",
            "aggregate_exponent_k", "aggregate_k_ci95_lo", "aggregate_k_ci95_hi", "aggregate_fit_status",
            "fraction_tension", "fraction_compression", "fraction_shear_opening", "fraction_shear_closing",
            "dominant_mode", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy", "k_mech_per_s"]

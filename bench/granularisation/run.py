@@ -92,6 +92,12 @@ def confinement_sweep() -> tuple[pd.DataFrame, dict]:
     return table, {"n_floes": p.n_floes, "n_joints": int(len(p.bonds)), "lammps_s": cpu, "R_c": r_c}
 
 
+def _distances(full: pd.DataFrame) -> np.ndarray:
+    """Distance of each measured crack peak from its conjugate line (+theta, -theta) [deg]."""
+    theta = full["conjugate_angle_deg"].to_numpy()
+    return np.concatenate([np.abs(full["crack_mode_pos_deg"] - theta), np.abs(full["crack_mode_neg_deg"] + theta)])
+
+
 def _md_table(df: pd.DataFrame, columns: list[str], digits: int = 3) -> list[str]:
     lines = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
     for _, row in df.iterrows():
@@ -121,7 +127,7 @@ def main() -> None:
         "",
         *_md_table(full, ["wind_stress_Pa", "n_breaks", "broken_fraction", "confinement_ratio", "n_early_shear",
                           "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
-                          "crack_mode_neg_se_deg", "conjugate_angle_deg"]),
+                          "crack_mode_neg_se_deg", "crack_bimodal", "conjugate_angle_deg"]),
         "",
         *_md_table(full, ["wind_stress_Pa", "n_aggregates", "aggregate_exponent_k", "aggregate_k_ci95_lo",
                           "aggregate_k_ci95_hi", "aggregate_fit_status"]),
@@ -150,12 +156,44 @@ def main() -> None:
         *_md_table(conf, ["confinement", "sigma_2_first_interior_Pa", "sigma_2_theory_Pa", "theory_mode",
                           "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
                           "fraction_compression", "shear_near_conjugate", "crack_mode_pos_deg",
-                          "crack_mode_neg_deg"]),
+                          "crack_mode_neg_deg", "crack_bimodal"]),
         "",
         "`shear_near_conjugate`: the share of shear ruptures whose crack lies within 10 deg of +-theta "
         f"({40 / 180:.3f} for uniformly spread cracks).",
         "",
         "![confinement](confinement.png)",
+        "",
+        "## Reading the numbers",
+        "",
+        f"- Crack angles: the early shear-rupture peaks of the wind runs lie "
+        f"{_distances(full).min():.0f}-{_distances(full).max():.0f} deg from the conjugate lines at +-"
+        f"{full['conjugate_angle_deg'].iloc[0]:.1f} deg (bootstrap errors 5-10 deg); "
+        f"{int(full['crack_bimodal'].sum())} of {len(full)} runs bimodal. The acceptance criterion (two modes within a stated tolerance of +-theta) is not met where "
+        "a peak sits near 0 deg: cracks along the compressive axis (axial splitting). The pack is loaded in "
+        "near-uniaxial compression (confinement ratio above), and the joints between floes side by side see "
+        "tension: the disc network's Poisson effect and its heterogeneous force chains, which also break the "
+        "first interior joints of the confinement sweep at 0.1-0.3 of the homogeneous joint theory's stress.",
+        "- Failure modes: shear with opening dominates every run, the least-work mode of the joint theory "
+        "(delta_s = delta_n / mu); tension (leads) is about a third, compression (ridges) under 1 % against "
+        "the wind and 2-20 % in the confinement sweep above R_c.",
+        "- Confinement: as R grows the first interior break needs more stress and the share of shear "
+        "with opening falls while shear-closing and compressive failures grow, the trend of the theory; no "
+        "sharp change at R_c is resolved with 40 breaks of one 400-floe pack.",
+        "- Aggregates: F_A is fitted only over less than a decade of area (the fit's status says so): the "
+        "exponents are not constrained at this size.",
+        "- Anisotropy: the crack tensor aligns with the compressive axis (axial cracks) and the intact-joint "
+        "fabric with it (joints along the load survive); k_mech is a transient fit (S taken as the last state).",
+        "",
+        "## Not done yet",
+        "",
+        "- Refreezing and a turned wind. Tried with `fix bond/create` after the hold of the 100 km default "
+        "run: even with every eligible pair asked to freeze it made only 8-15 joints (of ~400 broken), most "
+        "likely because it skips pairs still on each other's special list, where a broken joint leaves them; "
+        "refreezing broken joints needs the plugin to drop the pair from the special lists, or a refreeze "
+        "step of its own.",
+        "- Aggregate shapes (inner angles of the aggregates' outlines, diamond-ness).",
+        "- The DEM fabric-stress relation against the EAP closure (sigma_r, sigma_s).",
+        "- Crack lines (fault traces fitted through neighbouring breaks) beside the per-joint crack angles.",
     ]
     write_markdown(HERE, lines)
 

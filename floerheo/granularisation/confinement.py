@@ -61,4 +61,4 @@ def reduce(breaks: pd.DataFrame, pack: gpack.BondedPack, confinement: float, law
             "shear_near_conjugate": float(near.mean()) if near.size else math.nan,
             "shear_near_conjugate_uniform": 40.0 / 180.0,
             "crack_mode_pos_deg": modes.get("mode_pos_deg", math.nan),
-            "crack_mode_neg_deg": modes.get("mode_neg_deg", math.nan)}
+            "crack_mode_neg_deg": modes.get("mode_neg_deg", math.nan), "crack_bimodal": modes.get("bimodal", False)}

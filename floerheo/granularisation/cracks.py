@@ -69,12 +69,15 @@ def modes_deg(angles_deg: np.ndarray, smoothing_deg: float, rng: np.random.Gener
     a = np.asarray(angles_deg, dtype=float)
     if a.size < 2:
         return {"n": int(a.size), "mode_pos_deg": math.nan, "mode_neg_deg": math.nan,
-                "mode_pos_se_deg": math.nan, "mode_neg_se_deg": math.nan}
+                "mode_pos_se_deg": math.nan, "mode_neg_se_deg": math.nan, "bimodal": False}
     pos, neg = peaks(a)
     rng = rng or np.random.default_rng(0)
     boot = np.array([peaks(rng.choice(a, a.size)) for _ in range(n_boot)])
+    # a half's maximum on its edge (0 or +-90 deg) is the flank of one peak there, not a second mode
+    inside = [smoothing_deg < abs(m) < 90.0 - smoothing_deg for m in (pos, neg)]
     return {"n": int(a.size), "mode_pos_deg": float(pos), "mode_neg_deg": float(neg),
-            "mode_pos_se_deg": float(boot[:, 0].std(ddof=1)), "mode_neg_se_deg": float(boot[:, 1].std(ddof=1))}
+            "mode_pos_se_deg": float(boot[:, 0].std(ddof=1)), "mode_neg_se_deg": float(boot[:, 1].std(ddof=1)),
+            "bimodal": bool(all(inside))}
 
 
 def summary(breaks: pd.DataFrame, series: pd.DataFrame, mu: float, early_fraction: float,

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -57,6 +58,7 @@ def aggregate_areas(runs: list[tuple[float, Path]], domain_area_m2: float, path)
             xs = np.geomspace(lo, hi, 10)
             ref = np.interp(np.log(lo), np.log(a[::-1]), np.log(f[::-1]))
             ax.loglog(xs, np.exp(ref) * (xs / lo) ** -fit["exponent_k"], "--", color=line.get_color())
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())    # crowded log labels
     ax.set_xlabel("aggregate area A [km²]")
     ax.set_ylabel("F_A: aggregates of area ≥ A per km²")
     ax.legend(fontsize=7)

@@ -100,7 +100,7 @@ def collect(summaries: list[dict]) -> pd.DataFrame:
                      "crack_mode_pos_deg": c["shear"]["mode_pos_deg"],
                      "crack_mode_pos_se_deg": c["shear"]["mode_pos_se_deg"],
                      "crack_mode_neg_deg": c["shear"]["mode_neg_deg"],
-                     "crack_mode_neg_se_deg": c["shear"]["mode_neg_se_deg"], "compressive_axis_deg": c["compressive_axis_deg"],
+                     "crack_mode_neg_se_deg": c["shear"]["mode_neg_se_deg"], "crack_bimodal": c["shear"]["bimodal"], "compressive_axis_deg": c["compressive_axis_deg"],
                      "confinement_ratio": c["confinement_ratio"], "n_aggregates": a["n"],
                      "aggregate_exponent_k": a["fit"]["exponent_k"], "aggregate_k_ci95_lo": a["fit"]["k_ci95"][0],
                      "aggregate_k_ci95_hi": a["fit"]["k_ci95"][1], "aggregate_fit_status": a["fit"]["status"],
