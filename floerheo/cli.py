@@ -22,8 +22,14 @@ def _steps_line(cfg: dict, n_groups: int) -> str:
 
 
 def _validate(args) -> int:
+    from .granularisation import config as granularisation_config
+
     try:
-        cfg = config.load(args.config)
+        raw = config.read_yaml(args.config)
+        if granularisation_config.is_granularisation(raw):    # the second experiment has its own schema
+            print(f"{args.config}: valid; {granularisation_config.describe(granularisation_config.validate(raw))}")
+            return 0
+        cfg = config.validate(raw)
     except config.ConfigError as exc:
         print(exc, file=sys.stderr)
         return 2

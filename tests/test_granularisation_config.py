@@ -45,3 +45,13 @@ def test_bad_input_is_refused_naming_the_field(change, field):
 
 def test_wind_folders_name_the_stress():
     assert config.wind_folder(0.5) == "wind~0.5" and config.wind_folder(1.0) == "wind~1"
+
+
+def test_cli_validates_a_granularisation_config(tmp_path, capsys):
+    from floerheo import cli
+
+    assert cli.main(["validate", str(REPO / "config/granularisation.yaml")]) == 0
+    assert "conjugate angle 29.5 deg" in capsys.readouterr().out
+    (tmp_path / "bad.yaml").write_text("experiment: granularisation\nname: x\nwind: {stress_Pa: [0]}\n")
+    assert cli.main(["validate", str(tmp_path / "bad.yaml")]) == 2
+    assert "wind.stress_Pa[0] = 0 is outside the allowed range (0, 10]" in capsys.readouterr().err
