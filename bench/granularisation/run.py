@@ -5,7 +5,8 @@
 2. A confinement sweep: a 100 x 100 km frozen pack of equal-strength joints squeezed
    biaxially at sigma_1 / sigma_2 = R (floerheo.granularisation.confinement), against
    the joint-level Coulomb theory and R_c.
-Writes README.md, confinement.csv, confinement.png and the copied figures.
+3. Refreezing and a turned wind on the default pack (floerheo.granularisation.refreeze).
+Writes README.md, confinement.csv, confinement.png, refreeze.csv and the copied figures.
 
     .venv/bin/python bench/granularisation/run.py [--reuse]       (make bench-granularisation)
 """
@@ -34,7 +35,8 @@ sys.path.insert(0, str(HERE.parent))
 from common import loop_times, write_markdown  # noqa: E402
 
 from floerheo.granularisation import config as gconfig  # noqa: E402
-from floerheo.granularisation import confinement, joints, pack  # noqa: E402
+from floerheo.granularisation import confinement, joints, pack, refreeze  # noqa: E402
+from floerheo.granularisation import run as grun  # noqa: E402
 
 FULL = REPO / "config" / "granularisation_full.yaml"
 CONFINEMENTS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
@@ -92,6 +94,25 @@ def confinement_sweep() -> tuple[pd.DataFrame, dict]:
     return table, {"n_floes": p.n_floes, "n_joints": int(len(p.bonds)), "lammps_s": cpu, "R_c": r_c}
 
 
+REFREEZE_FRACTIONS = [0.0, 0.25, 0.5, 0.75, 1.0]
+REFREEZE_WIND_PA = 1.0
+
+
+def refreeze_sweep() -> tuple[pd.DataFrame, float]:
+    """The default pack broken by 1 Pa of wind, refrozen by each fraction, the wind turned 90 deg."""
+    cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
+    work = REPO / "results" / "bench_refreeze"
+    work.mkdir(parents=True, exist_ok=True)
+    grun.write_pack(cfg, work / "pack.data", work / "floes.csv", work / "joints.csv", work / "pack.json")
+    grun.run_wind(cfg, REFREEZE_WIND_PA, work / "pack.data", work / "floes.csv", work / "first", work / "first" / "log.lammps")
+    rows = [refreeze.run_turned(cfg, REFREEZE_WIND_PA, work / "first", work / "joints.csv", work / "floes.csv", f,
+                                work / f"refreeze~{f:g}") for f in REFREEZE_FRACTIONS]
+    cpu = sum(t for log in work.glob("*/log.lammps") for t, _, _ in loop_times(log.read_text()))
+    table = pd.DataFrame(rows)
+    table.to_csv(HERE / "refreeze.csv", index=False)
+    return table, cpu
+
+
 def _distances(full: pd.DataFrame) -> np.ndarray:
     """Distance of each measured crack peak from its conjugate line (+theta, -theta) [deg]."""
     theta = full["conjugate_angle_deg"].to_numpy()
@@ -110,6 +131,7 @@ def main() -> None:
     reuse = "--reuse" in sys.argv
     full, wall, lammps_s = full_sweep(reuse)
     conf, info = confinement_sweep()
+    refrozen, refreeze_cpu = refreeze_sweep()
     cfg = gconfig.load(FULL)
     pack_info = json.loads((REPO / "results" / cfg["name"] / "pack" / "pack.json").read_text())
     lines = [
@@ -163,6 +185,20 @@ def main() -> None:
         "",
         "![confinement](confinement.png)",
         "",
+        "## 3. Refreezing and a turned wind",
+        "",
+        f"The default pack (`config/granularisation.yaml`) broken by {REFREEZE_WIND_PA:g} Pa of wind against the coast; "
+        "then the intact joints relax, a fraction of the broken joints whose floes lie within 1 km refreezes, "
+        "every joint draws a new strength, and the same wind blows turned by 90 deg "
+        f"(`floerheo/granularisation/refreeze.py`). CPU time: {refreeze_cpu:.0f} s of LAMMPS.",
+        "",
+        *_md_table(refrozen, ["refreeze_fraction", "refrozen", "joints_second_run", "breaks_second_run",
+                              "breaks_on_old_cracks", "breaks_new_cracks", "share_on_old_cracks",
+                              "refrozen_broken_fraction", "original_broken_fraction"]),
+        "",
+        "`share_on_old_cracks`: the share of the second run's breaks on refrozen joints; the last two columns: "
+        "the fraction of refrozen and of original joints that broke.",
+        "",
         "## Reading the numbers",
         "",
         f"- Crack angles: the early shear-rupture peaks of the wind runs lie "
@@ -181,16 +217,22 @@ def main() -> None:
         "sharp change at R_c is resolved with 40 breaks of one 400-floe pack.",
         "- Aggregates: F_A is fitted only over less than a decade of area (the fit's status says so): the "
         "exponents are not constrained at this size.",
+        "- Refreezing: the more leads refreeze, the larger the share of the turned wind's breaks on old "
+        "cracks, and refrozen joints break more often than the joints that held (section 3). This counts "
+        "breaks only: slip along leads left open (no joint to break) is deformation on old cracks that the "
+        "table does not see, so the spec's statement (old cracks take up a new wind when refreezing is small, "
+        "new cracks form when it is large) is not tested by it yet; the relative motion across open leads is "
+        "the missing measure.",
         "- Anisotropy: the crack tensor aligns with the compressive axis (axial cracks) and the intact-joint "
         "fabric with it (joints along the load survive); k_mech is a transient fit (S taken as the last state).",
         "",
         "## Not done yet",
         "",
-        "- Refreezing and a turned wind. Tried with `fix bond/create` after the hold of the 100 km default "
-        "run: even with every eligible pair asked to freeze it made only 8-15 joints (of ~400 broken), most "
-        "likely because it skips pairs still on each other's special list, where a broken joint leaves them; "
-        "refreezing broken joints needs the plugin to drop the pair from the special lists, or a refreeze "
-        "step of its own.",
+        "- Refreezing within one run (joints keeping their stress across the refreeze): `fix bond/create` "
+        "after the hold made only 8-15 joints of ~400 broken even when every eligible pair was asked to freeze, "
+        "most likely because it skips pairs still on each other's special list, where a broken joint leaves "
+        "them. Section 3 restarts from the final state instead (intact joints relaxed); a refreezing rate "
+        "rather than a fraction is not done.",
         "- Aggregate shapes (inner angles of the aggregates' outlines, diamond-ness).",
         "- The DEM fabric-stress relation against the EAP closure (sigma_r, sigma_s).",
         "- Crack lines (fault traces fitted through neighbouring breaks) beside the per-joint crack angles.",
