@@ -37,3 +37,15 @@ def test_power_law_fit_recovers_a_pareto_exponent():
 def test_too_few_aggregates_are_not_a_fit():
     fit = aggregates.power_law_fit(np.array([1e6, 2e6, 3e6]), 1e12, 1e6)
     assert fit["status"].startswith("not constrained")
+
+
+def test_outline_of_a_diamond_has_its_edges_on_the_conjugate_lines():
+    theta = np.radians(29.5)
+    # floes on the outline and inside a diamond with its long axis along x and inner angles 2 theta
+    corners = np.array([[-np.cos(theta), 0.0], [0.0, np.sin(theta)], [np.cos(theta), 0.0], [0.0, -np.sin(theta)]])
+    pts = np.vstack([corners * 1e4, [[0.0, 0.0], [1e3, 0.0], [-1e3, 0.0]]])
+    floes = pd.DataFrame({"x_m": pts[:, 0], "y_m": pts[:, 1]})
+    edges = aggregates.outline_edges(floes, np.zeros(len(pts), dtype=int))
+    assert len(edges) == 4
+    assert_allclose(np.sort(np.abs(edges["angle_deg"])), np.degrees(theta), atol=1e-9)
+    assert aggregates.outline_edges(floes, np.arange(len(pts))).empty    # single floes have no outline

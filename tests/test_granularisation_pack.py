@@ -56,7 +56,8 @@ def test_lammps_reads_the_data_file_with_disc_masses_and_all_joints(tmp_path):
         "variable h index 1.0\ninclude ${inputs}/include/floe_mass.lmp\n"
         "include ${inputs}/granularisation/include/floe_joint.lmp\n"
         "comm_modify cutoff 10000\n"
-        "compute pm all property/atom mass\ncompute m all reduce sum c_pm\nthermo_style custom step atoms bonds c_m\nrun 0\n"
+        "compute pm all property/atom mass\ncompute m all reduce sum c_pm\n"
+        "thermo_style custom step atoms bonds c_m\nrun 0\n"
         "print \"MASS $(c_m:%.10e) BONDS $(bonds)\"\n")
     log = run_lmp(tmp_path / "read.lmp", tmp_path, {"h": 1.0})
     line = [ln for ln in log.splitlines() if ln.startswith("MASS")][-1].split()

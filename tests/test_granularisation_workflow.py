@@ -17,6 +17,7 @@ SNAKEFILE = REPO / "rules" / "granularisation" / "Snakefile"
 COLUMNS = ["wind_stress_Pa", "n_floes", "n_joints", "n_breaks", "broken_fraction", "conjugate_angle_deg",
            "n_early_shear", "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
            "crack_mode_neg_se_deg", "crack_bimodal", "compressive_axis_deg", "confinement_ratio", "n_aggregates",
+           "outline_mode_pos_deg", "outline_mode_neg_deg", "outline_bimodal",
            "aggregate_exponent_k", "aggregate_k_ci95_lo", "aggregate_k_ci95_hi", "aggregate_fit_status",
            "fraction_tension", "fraction_compression", "fraction_shear_opening", "fraction_shear_closing",
            "dominant_mode", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy", "k_mech_per_s"]
@@ -38,7 +39,8 @@ def test_smallest_granularisation_config_end_to_end(tmp_path):
     assert list(table.columns) == COLUMNS and len(table) == 1
     row = table.iloc[0]
     assert 0 < row["n_breaks"] < row["n_joints"]
-    assert abs(sum(row[f"fraction_{m}"] for m in ("tension", "compression", "shear_opening", "shear_closing")) - 1) < 1e-12
+    modes = ("tension", "compression", "shear_opening", "shear_closing")
+    assert abs(sum(row[f"fraction_{m}"] for m in modes) - 1) < 1e-12
     for name in ("crack_angles.png", "aggregate_areas.png", "failure_modes.png", "anisotropy.png"):
         assert (results / name).stat().st_size > 10_000
     run = results / "wind" / "wind~2"

@@ -151,7 +151,8 @@ def main() -> None:
                           "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
                           "crack_mode_neg_se_deg", "crack_bimodal", "conjugate_angle_deg"]),
         "",
-        *_md_table(full, ["wind_stress_Pa", "n_aggregates", "aggregate_exponent_k", "aggregate_k_ci95_lo",
+        *_md_table(full, ["wind_stress_Pa", "n_aggregates", "outline_mode_pos_deg", "outline_mode_neg_deg",
+                          "outline_bimodal", "aggregate_exponent_k", "aggregate_k_ci95_lo",
                           "aggregate_k_ci95_hi", "aggregate_fit_status"]),
         "",
         *_md_table(full, ["wind_stress_Pa", "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
@@ -215,6 +216,8 @@ def main() -> None:
         "- Confinement: as R grows the first interior break needs more stress and the share of shear "
         "with opening falls while shear-closing and compressive failures grow, the trend of the theory; no "
         "sharp change at R_c is resolved with 40 breaks of one 400-floe pack.",
+        "- Aggregate outlines: the long edges of the aggregates' convex outlines run along the compressive "
+        "axis (table above), strips rather than diamonds bounded by +-theta.",
         "- Aggregates: F_A is fitted only over less than a decade of area (the fit's status says so): the "
         "exponents are not constrained at this size.",
         "- Refreezing: the more leads refreeze, the larger the share of the turned wind's breaks on old "

@@ -84,3 +84,28 @@ def power_law_fit(areas_m2: np.ndarray, domain_area_m2: float, a_min_m2: float,
     return {"exponent_k": k, "k_ci95": [float(lo), float(hi)], "area_range_m2": [float(a) for a in a_range],
             "n_aggregates_fitted": n_used, "n_aggregates": int(areas.size),
             "status": "ok" if not problems else "not constrained: " + "; ".join(problems)}
+
+
+def outline_edges(floes: pd.DataFrame, lab: np.ndarray, min_floes: int = 5) -> pd.DataFrame:
+    """Edges of the convex outline of every aggregate of at least ``min_floes`` floes, in the
+    pack's initial positions: aggregate, edge angle from +x folded to [-90, 90) deg, length [m].
+    Aggregates bounded by the conjugate lines (diamonds) have their outline edges at +-theta
+    from the compressive axis; the inner angles of a diamond are 2 theta and 180 - 2 theta."""
+    from scipy.spatial import ConvexHull
+
+    rows = []
+    xy = floes[["x_m", "y_m"]].to_numpy()
+    for label in np.unique(lab):
+        members = np.flatnonzero(lab == label)
+        if members.size < min_floes:
+            continue
+        try:
+            hull = ConvexHull(xy[members])
+        except Exception:    # all floes on one line
+            continue
+        ring = xy[members][hull.vertices]
+        d = np.roll(ring, -1, axis=0) - ring
+        angle = np.mod(np.degrees(np.arctan2(d[:, 1], d[:, 0])) + 90.0, 180.0) - 90.0
+        rows += [{"aggregate": int(label), "angle_deg": float(a), "length_m": float(h)}
+                 for a, h in zip(angle, np.hypot(d[:, 0], d[:, 1]))]
+    return pd.DataFrame(rows, columns=["aggregate", "angle_deg", "length_m"])

@@ -42,7 +42,8 @@ def _cross_checks(cfg: dict) -> list[str]:
             problems.append(f"domain.{side} = {d[side]} is less than {MIN_FLOES_ACROSS} x domain.floe_spacing_m = "
                             f"{d['floe_spacing_m']}: too few floes across to break into aggregates")
     if d["coast_width_m"] >= 0.5 * d["width_m"]:
-        problems.append(f"domain.coast_width_m = {d['coast_width_m']} must be < half of domain.width_m = {d['width_m']}")
+        problems.append(f"domain.coast_width_m = {d['coast_width_m']} must be < half of "
+                        f"domain.width_m = {d['width_m']}")
     if d["coast_width_m"] < d["floe_spacing_m"]:
         problems.append(f"domain.coast_width_m = {d['coast_width_m']} must be >= domain.floe_spacing_m = "
                         f"{d['floe_spacing_m']} so the coast holds at least one row of floes")

@@ -88,7 +88,8 @@ def anisotropy(runs: list[tuple[float, Path]], path) -> None:
     for tau, reduced in runs:
         table = pd.read_csv(reduced / "anisotropy.csv")
         line, = ax.plot(table["time_s"] / 3600, table["A_anisotropy"], label=f"{tau:g} Pa: cracks A")
-        ax.plot(table["time_s"] / 3600, table["F_anisotropy"], "--", color=line.get_color(), label=f"{tau:g} Pa: joint fabric")
+        ax.plot(table["time_s"] / 3600, table["F_anisotropy"], "--", color=line.get_color(),
+                label=f"{tau:g} Pa: joint fabric")
     ax.set_xlabel("time [h]")
     ax.set_ylabel("λ_max − λ_min (0 isotropic, 1 aligned)")
     ax.legend(fontsize=7)

@@ -1,7 +1,8 @@
 """Reduce one granularisation run (one wind stress) to its tables, and collect them.
 
 Per run (results/<name>/reduced/wind~<tau>/): ``cracks.csv`` (crack-angle histogram of
-the early breaks), ``aggregates.csv`` (one row per aggregate), ``modes.csv`` (failure-
+the early breaks), ``aggregates.csv`` (one row per aggregate), ``outlines.csv`` (edges of
+the aggregates' convex outlines), ``modes.csv`` (failure-
 mode counts and fractions, with the failure work), ``anisotropy.csv`` (crack tensor and
 joint fabric over time), ``summary.json``. Collected over the
 wind sweep: ``granularisation.csv``, one row per wind stress.
@@ -57,8 +58,15 @@ def reduce_run(cfg: dict, stress_pa: float, run_dir, floes_csv, bonds_csv, pack_
     hist["count_tension"] = cracks.histogram(early["angle_deg"][early["mode"] == 1], an["crack_bin_deg"])["count"]
     write_atomically(out_dir / "cracks.csv", hist.to_csv(index=False))
 
-    agg = aggregates.table(floes, aggregates.intact_joints(bonds, breaks), info["disc_concentration"])
+    intact = aggregates.intact_joints(bonds, breaks)
+    agg = aggregates.table(floes, intact, info["disc_concentration"])
     write_atomically(out_dir / "aggregates.csv", agg.to_csv(index=False))
+    # aggregate outlines: edges longer than a floe spacing, angle from the compressive axis
+    edges = aggregates.outline_edges(floes, aggregates.labels(len(floes), intact))
+    edges["angle_deg"] = cracks.fold_deg(edges["angle_deg"] - crack_stats["compressive_axis_deg"])
+    write_atomically(out_dir / "outlines.csv", edges.to_csv(index=False))
+    long_edges = edges.loc[edges["length_m"] > cfg["domain"]["floe_spacing_m"], "angle_deg"].to_numpy()
+    outline = cracks.modes_deg(long_edges, an["crack_bin_deg"])
     drifting = agg[~agg["landfast"] & (agg["n_floes"] >= an["aggregate_min_floes"])]
     domain_area = cfg["domain"]["width_m"] * cfg["domain"]["height_m"]
     single_floe_area = float(np.median(agg.loc[agg["n_floes"] == 1, "area_m2"])) if (agg["n_floes"] == 1).any() \
@@ -76,7 +84,8 @@ def reduce_run(cfg: dict, stress_pa: float, run_dir, floes_csv, bonds_csv, pack_
     summary = {"wind_stress_Pa": stress_pa, "n_floes": info["n_floes"], "n_joints": info["n_joints"],
                "cracks": crack_stats, "aggregates": {"n": int(len(agg)), "n_drifting": int(len(drifting)),
                                                      "largest_drifting_m2": float(drifting["area_m2"].max())
-                                                     if len(drifting) else math.nan, "fit": fit},
+                                                     if len(drifting) else math.nan, "fit": fit,
+                                                     "outline": outline},
                "modes": {"fractions": dict(zip(modes["mode"], modes["fraction"])), "dominant": dominant,
                          "favoured_by_least_work": favoured_mode(cfg)},
                "anisotropy": {"crack_anisotropy": float(last["A_anisotropy"]),
@@ -100,8 +109,11 @@ def collect(summaries: list[dict]) -> pd.DataFrame:
                      "crack_mode_pos_deg": c["shear"]["mode_pos_deg"],
                      "crack_mode_pos_se_deg": c["shear"]["mode_pos_se_deg"],
                      "crack_mode_neg_deg": c["shear"]["mode_neg_deg"],
-                     "crack_mode_neg_se_deg": c["shear"]["mode_neg_se_deg"], "crack_bimodal": c["shear"]["bimodal"], "compressive_axis_deg": c["compressive_axis_deg"],
+                     "crack_mode_neg_se_deg": c["shear"]["mode_neg_se_deg"], "crack_bimodal": c["shear"]["bimodal"],
+                     "compressive_axis_deg": c["compressive_axis_deg"],
                      "confinement_ratio": c["confinement_ratio"], "n_aggregates": a["n"],
+                     "outline_mode_pos_deg": a["outline"]["mode_pos_deg"],
+                     "outline_mode_neg_deg": a["outline"]["mode_neg_deg"], "outline_bimodal": a["outline"]["bimodal"],
                      "aggregate_exponent_k": a["fit"]["exponent_k"], "aggregate_k_ci95_lo": a["fit"]["k_ci95"][0],
                      "aggregate_k_ci95_hi": a["fit"]["k_ci95"][1], "aggregate_fit_status": a["fit"]["status"],
                      **{f"fraction_{k}": v for k, v in m["fractions"].items()}, "dominant_mode": m["dominant"],

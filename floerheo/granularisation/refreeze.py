@@ -39,8 +39,10 @@ def refrozen_pack(final_dump, breaks: pd.DataFrame, joints: pd.DataFrame, fracti
     r, kind = column(frames, "radius")[1][0], column(frames, "type")[1][0].astype(int)
     intact = aggregates.intact_joints(joints, breaks)
     pairs = {tuple(sorted(p)) for p in zip(breaks["id_i"], breaks["id_j"])}
-    close = [p for p in sorted(pairs)
-             if math.hypot(x[p[1] - 1] - x[p[0] - 1], y[p[1] - 1] - y[p[0] - 1]) - r[p[0] - 1] - r[p[1] - 1] <= max_gap_m]
+    def gap(i, j):    # edge gap of floes i, j (ids) [m]
+        return math.hypot(x[j - 1] - x[i - 1], y[j - 1] - y[i - 1]) - r[i - 1] - r[j - 1]
+
+    close = [p for p in sorted(pairs) if gap(*p) <= max_gap_m]
     chosen = {p for p, u in zip(close, rng.uniform(size=len(close))) if u < fraction}
     bonds = np.array(sorted({tuple(sorted(p)) for p in zip(intact["id_i"], intact["id_j"])} | chosen)) - 1
     return gpack.BondedPack(x, y, r, kind, bonds.reshape(-1, 2), width_m, height_m), chosen
@@ -56,7 +58,8 @@ def run_turned(cfg: dict, stress_pa: float, first_run_dir, joints_csv, floes_csv
     breaks1 = read_breaks(first_run_dir / "breaks.txt")
     joints = pd.read_csv(joints_csv)
     p, refrozen = refrozen_pack(first_run_dir / "final.dump", breaks1, joints, fraction, max_gap,
-                                np.random.default_rng(cfg["seed"] + 1), cfg["domain"]["width_m"], cfg["domain"]["height_m"])
+                                np.random.default_rng(cfg["seed"] + 1), cfg["domain"]["width_m"],
+                                cfg["domain"]["height_m"])
     ice = cfg["ice"]
     gpack.write_data(out_dir / "pack.data", p, ice["density_kg_m3"] * ice["thickness_m"], cfg["domain"]["margin_m"])
     variables = grun.deck_variables(cfg, stress_pa, pd.read_csv(floes_csv))
@@ -64,9 +67,9 @@ def run_turned(cfg: dict, stress_pa: float, first_run_dir, joints_csv, floes_csv
     # every joint of the second run draws a new strength: neither the survivors' strength nor the
     # weakness of the joints that broke carries over to the refrozen ice
     variables["joint_seed"] = cfg["seed"] + 1
-    lammps_run.run_deck(grun.DECK, variables, {"breaks.txt": out_dir / "breaks.txt", "series.txt": out_dir / "series.txt",
-                                               "final.dump": out_dir / "final.dump"},
-                        out_dir / "log.lammps", inputs={"pack.data": out_dir / "pack.data"})
+    outputs = {name: out_dir / name for name in ("breaks.txt", "series.txt", "final.dump")}
+    lammps_run.run_deck(grun.DECK, variables, outputs, out_dir / "log.lammps",
+                        inputs={"pack.data": out_dir / "pack.data"})
     breaks2 = read_breaks(out_dir / "breaks.txt")
     pairs2 = [tuple(sorted(q)) for q in zip(breaks2["id_i"], breaks2["id_j"])]
     old = sum(q in refrozen for q in pairs2)

@@ -9,6 +9,7 @@ rule reduce:
     output:
         cracks=f"{RESULTS}/reduced/wind~{{tau}}/cracks.csv",
         aggregates=f"{RESULTS}/reduced/wind~{{tau}}/aggregates.csv",
+        outlines=f"{RESULTS}/reduced/wind~{{tau}}/outlines.csv",
         modes=f"{RESULTS}/reduced/wind~{{tau}}/modes.csv",
         anisotropy=f"{RESULTS}/reduced/wind~{{tau}}/anisotropy.csv",
         summary=f"{RESULTS}/reduced/wind~{{tau}}/summary.json",
