@@ -4,6 +4,7 @@
    is declared here with the layout documented in the LAMMPS manual
    ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
+#include "bond_floe_joint.h"
 #include "fix_floe_drag.h"
 #include "pair_floe2d.h"
 
@@ -41,6 +42,11 @@ static Pair *floe2d_creator(LAMMPS *lmp)
   return new PairFloe2d(lmp);
 }
 
+static Bond *floe_joint_creator(LAMMPS *lmp)
+{
+  return new BondFloeJoint(lmp);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
@@ -59,5 +65,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe2d";
   plugin.info = "floerheo 2d floe contact law (pair_style granular's hooke + linear_history, in-plane)";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &floe2d_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "bond";
+  plugin.name = "floe/joint";
+  plugin.info = "floerheo breakable Coulomb joint between frozen-together floes";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &floe_joint_creator;
   (*register_plugin)(&plugin, lmp);
 }
