@@ -199,7 +199,7 @@ def validate(raw: dict) -> dict:
     problems = _non_finite(raw) + [_describe(e) for e in errors]
     if not problems:
         problems = _repeated_values(cfg) + _cross_checks(cfg)
-    views = [for_mode(cfg, mode) for mode in shear_modes(cfg)]
+    views = [] if problems else [for_mode(cfg, mode) for mode in shear_modes(cfg)]
     if not problems:
         problems = contact.preflight_problems(cfg) + [p for v in views for p in lees_edwards.preflight_problems(v)]
     if not problems:

@@ -12,7 +12,10 @@ NUMBER = re.compile(r"^[-+0-9.eE]+$")
 
 
 def _thermo(log, n_columns):
-    rows = [line.split() for line in log.splitlines()]
+    """Rows of the deck's last thermo block (the set-up's own run 0 blocks come before it)."""
+    lines = log.splitlines()
+    start = max(k for k, line in enumerate(lines) if line.split()[:1] == ["Step"])
+    rows = [line.split() for line in lines[start + 1:]]
     return np.array([[float(p) for p in r] for r in rows if len(r) == n_columns and all(NUMBER.match(p) for p in r)])
 
 
