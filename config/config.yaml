@@ -41,8 +41,9 @@ output:
   frames_per_window: 30
 lees_edwards:
   inertial_numbers: [0.05, 0.15, 0.4, 1.0]
-  # Height feedback at 2 inertial times (the fastest the pre-flight check allows), so that a
-  # spin-up of strain 2 lasts one feedback time at I = 1.
+  # Height feedback at 2 inertial times (the fastest the pre-flight check allows); each spin-up
+  # lasts strain 1 and at least 3 feedback times (spinup_feedback_times, default), which at
+  # high I is the longer.
   pressure_time_inertial: 2.0
-  spinup_strain: 2.0
+  spinup_strain: 1.0
   window_strain: 2.0

@@ -85,7 +85,7 @@ _HINTS = {
     "Fix halt condition for fix-id guard": (
         "the run went unstable (blow-up guard of the deck, inputs/include/guard.lmp; the halt value says "
         "why: 1 a contact overlap beyond the limit the deck printed, in radii of the smallest floe; 2 the "
-        "kinetic energy grew more than 3-fold within 2 contact times (on step 0: it starts above 3x the "
+        "kinetic energy grew more than 10-fold within 2 contact times (on step 0: it starts above 10x the "
         "guard's floor); 4 NaN; sums: several): lower "
         "numerics.dt_safety, check the contact stiffness, or a floe placed or moving far out of line"),
     "Lost atoms": "floes left the box: the integration blew up or a boundary is wrong; lower numerics.dt_safety",

@@ -35,14 +35,24 @@ def shear_rates_per_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> list[float
 # from the exact truncated d_a, ran away into a burst of kinetic energy (caught by the guard)
 # while n = 1.5, 2 and 3 held: the limit keeps a margin of 2 above that.
 PRESSURE_TIME_INERTIAL_MIN = 2.0
-# The highest rate's spin-up must last this many loop times, or its window starts before the
-# height has settled (sigma_22 then misses the target at high I).
-SPINUP_LOOP_TIMES_MIN = 1.0
+# Every rate's spin-up lasts at least lees_edwards.spinup_feedback_times loop times tau_p (and at
+# least spinup_strain), and no fewer than this: with one loop time at I ~ 1 the demo's cells
+# entered the window with the height still oscillating (quarter means 555, 660, 606, 585 m) and
+# phi drifting through it.
+SPINUP_LOOP_TIMES_MIN = 2.0
 
 
 def pressure_time_s(cfg: dict, pressure_Pa: float, d_a_m: float) -> float:
     """tau_p of the height feedback: lees_edwards.pressure_time_inertial x d_a sqrt(rho / p) [s]."""
     return cfg["lees_edwards"]["pressure_time_inertial"] * d_a_m * np.sqrt(cfg["floe"]["density_kg_m3"] / pressure_Pa)
+
+
+def spinup_s(cfg: dict, gamma_dot_per_s, tau_p_s: float):
+    """Spin-up of each rate [s]: spinup_strain / gamma_dot, and at least spinup_feedback_times
+    feedback times tau_p (so the height has settled at high rates, where the strain passes fast)."""
+    le = cfg["lees_edwards"]
+    return np.maximum(le["spinup_strain"] / np.asarray(gamma_dot_per_s, dtype=float),
+                      le["spinup_feedback_times"] * tau_p_s)
 
 
 def preflight_problems(cfg: dict) -> list[str]:
@@ -56,14 +66,9 @@ def preflight_problems(cfg: dict) -> list[str]:
         problems.append(f"lees_edwards.pressure_time_inertial = {n:g} is below {PRESSURE_TIME_INERTIAL_MIN:g}: "
                         "the box-height feedback oscillates and runs away when it is faster than the floes "
                         "can rearrange (inertial time d_a sqrt(rho/p))")
-    # Spin-up of the highest rate in loop times: (spinup_strain / I) t_i / (n t_i).
-    i_max = max(le["inertial_numbers"])
-    loops = le["spinup_strain"] / (i_max * n)
-    if loops < SPINUP_LOOP_TIMES_MIN * (1 - 1e-9):
-        problems.append(f"lees_edwards.spinup_strain = {le['spinup_strain']:g} lasts {loops:.2g} feedback times "
-                        f"at the highest inertial number {i_max:g} (at least {SPINUP_LOOP_TIMES_MIN:g} needed "
-                        f"for sigma_22 to settle): raise spinup_strain to >= "
-                        f"{SPINUP_LOOP_TIMES_MIN * i_max * n:.3g} or lower pressure_time_inertial")
+    if le["spinup_feedback_times"] < SPINUP_LOOP_TIMES_MIN:
+        problems.append(f"lees_edwards.spinup_feedback_times = {le['spinup_feedback_times']:g} is below "
+                        f"{SPINUP_LOOP_TIMES_MIN:g}: the cell height has not settled when the window starts")
     return problems
 
 
@@ -83,6 +88,7 @@ def variables(cfg: dict, group: config.RunGroup, radii_m, d_a_m: float) -> dict:
         "gamma_dots": [f"{g:.10g}" for g in rates],
         "n_rates": len(rates),
         "spinup_strain": le["spinup_strain"],
+        "spinup_feedback_times": le["spinup_feedback_times"],
         "window_strain": le["window_strain"],
         "pressure_time_inertial": le["pressure_time_inertial"],
         "d_inertial": d_a_m,
@@ -164,7 +170,8 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
             "phi": float(w.phi.mean()), "phi_se": blocking.block_standard_error(w.phi.to_numpy()),
             "v_fluct_rms_m_s": np.nan,
             "quasi_static": False,
-            "steady": reduce.drift_free(mu_series) and reduce.drift_free(p),
+            # Steady: no drift of mu, of the pressure, nor of the cell height the loop sets.
+            "steady": reduce.drift_free(mu_series) and reduce.drift_free(p) and reduce.drift_free(w.L_x2_m),
             "kinetic_stress_reference": "imposed linear profile (compute temp/deform)",
             "control_volume": "the whole periodic cell",
         }

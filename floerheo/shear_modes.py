@@ -22,7 +22,7 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from . import config, contact, lees_edwards, reduce, shear
+from . import config, contact, fsd, lees_edwards, reduce, shear
 from .lammps_run import INPUTS_DIR
 
 
@@ -39,7 +39,7 @@ class ShearMode:
     _run: Callable
     _reduce: Callable
     # Per step of a reduced run: the configured spin-up and averaging window [s].
-    _protocol_s: Callable[[dict, pd.DataFrame], tuple]
+    _protocol_s: Callable[[dict, config.RunGroup, dict, pd.DataFrame], tuple]
 
     @property
     def deck_path(self) -> Path:
@@ -68,16 +68,18 @@ def _lees_edwards_reduce(shear_dir, fsd_info, cfg, group):
     return lees_edwards.reduce_run(shear_dir, fsd_info, cfg)
 
 
-def _wall_protocol_s(cfg: dict, steps: pd.DataFrame):
+def _wall_protocol_s(cfg: dict, group, fsd_info: dict, steps: pd.DataFrame):
     n = len(steps)
     return np.full(n, float(cfg["shear"]["spinup_s"])), np.full(n, float(cfg["shear"]["window_s"]))
 
 
-def _lees_edwards_protocol_s(cfg: dict, steps: pd.DataFrame):
-    # Spin-up and window are strains: their duration is strain / gamma_dot at each rate
-    # (the profiles carry their rate as well).
-    le, gamma_dot = cfg["lees_edwards"], steps.gamma_dot_per_s.to_numpy(dtype=float)
-    return le["spinup_strain"] / gamma_dot, le["window_strain"] / gamma_dot
+def _lees_edwards_protocol_s(cfg: dict, group, fsd_info: dict, steps: pd.DataFrame):
+    # The window is a strain: window_strain / gamma_dot at each rate (the profiles carry their
+    # rate as well); the spin-up is also at least spinup_feedback_times loop times.
+    gamma_dot = steps.gamma_dot_per_s.to_numpy(dtype=float)
+    d, _ = fsd.inertial_length_m(fsd_info, cfg["reduce"]["inertial_length"])
+    tau_p = lees_edwards.pressure_time_s(cfg, group.pressure_Pa, d)
+    return lees_edwards.spinup_s(cfg, gamma_dot, tau_p), cfg["lees_edwards"]["window_strain"] / gamma_dot
 
 
 WALL = ShearMode(
@@ -108,7 +110,7 @@ def of(cfg: dict) -> ShearMode:
 def steps_table(cfg: dict, group: config.RunGroup, fsd_info: dict, steps: pd.DataFrame) -> pd.DataFrame:
     """steps.csv (and profiles.csv) of one run group: the columns every row carries in
     front of the mode's reduction ``steps``. A column the reduction writes itself is kept."""
-    spinup_s, window_s = of(cfg)._protocol_s(cfg, steps)
+    spinup_s, window_s = of(cfg)._protocol_s(cfg, group, fsd_info, steps)
     meta = {
         "shear_mode": cfg["shear_mode"], "alpha": group.alpha, "beta": group.beta_m,
         "pressure_target_Pa": group.pressure_Pa, "version": group.version,

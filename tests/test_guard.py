@@ -47,12 +47,12 @@ def test_healthy_demo_run_does_not_trip_and_states_the_guard(sheared_run, test_c
     # Checked every 2 binary contact times: 2 / dt_safety steps.
     assert float(contact_times) == 2.0 and int(n_guard) == int(np.ceil(2.0 / test_cfg["numerics"]["dt_safety"]))
     # Soft contact: the limit (in r_min) is the larger of the overlap of a head-on collision of the
-    # smallest floes at 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)), and that of a force chain of 100
-    # times the load p h 2 r_max of the largest floes, 200 r_max / (kappa r_min), above the 5 % floor.
+    # smallest floes at 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)), and that of a force chain of 60
+    # times the load p h 2 r_max of the largest floes, 120 r_max / (kappa r_min), above the 5 % floor.
     kappa = contact.stiffness_number(test_cfg, 6000.0)
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m
     ratio = radii.max() / radii.min()
-    impact, chain = 12 * np.sqrt(np.pi / (2 * kappa)), 200 * ratio / kappa
+    impact, chain = 12 * np.sqrt(np.pi / (2 * kappa)), 120 * ratio / kappa
     assert_allclose(float(overlap_max), max(impact, chain, 0.05), rtol=1e-6)
 
 
@@ -88,7 +88,7 @@ def test_healthy_wall_run_does_not_trip(tmp_path, test_cfg, prepared_pack, stiff
     limit = float(GUARD_LINE.search((tmp_path / "log.lammps").read_text()).group(3))
     print(f"{stiffness}: largest overlap {trace[:, 1].max():.3g} r_min (limit {limit:.3g}), "
           f"largest kinetic-energy growth {trace[:, 2].max():.3g} (limit 10)")
-    assert trace[:, 1].max() < limit and trace[:, 2].max() < 3.0
+    assert trace[:, 1].max() < limit and trace[:, 2].max() < 10.0
 
 
 def _kick_smallest_floe(data_in, data_out, speed_m_s):

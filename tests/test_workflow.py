@@ -273,7 +273,8 @@ def test_lees_edwards_mode_end_to_end(tmp_path):
     df = _check_contract(results, 2 * 2)  # versions A and B x 2 target inertial numbers
     assert set(df.shear_mode) == {"lees_edwards"}
     # Spin-up and window are strains (1.0 each): their time is strain / gamma_dot.
-    assert (abs(df.spinup_s * df.gamma_dot_per_s - 1.0) < 1e-9).all()
+    # Spin-up strain 1, longer where 3 feedback times of the height loop take longer (the faster rate).
+    assert (df.spinup_s * df.gamma_dot_per_s >= 1.0 - 1e-9).all()
     log_b = (results / "shear" / "mode~lees_edwards" / GROUP / "p~6000" / "version~B" / "log.lammps").read_text()
     assert "floe/drag rho_w 1027.0 cdw 0.005 shear" in log_b  # ocean moving with the mean shear
 
