@@ -27,6 +27,7 @@ def _collide(tmp_path, r1, r2, e_n, b=0.0, v0=1.0, mu_g=0.7, dt_safety=0.005):
     return steps * dt, cols, t_c, m_eff
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("ratio", [1, 10, 100, 1000])
 @pytest.mark.parametrize("e_n", [0.5, 0.9])
 def test_head_on_restitution_and_duration(tmp_path, ratio, e_n):
@@ -44,12 +45,14 @@ def test_head_on_restitution_and_duration(tmp_path, ratio, e_n):
     assert_allclose(p[-1], p[0], rtol=1e-10)
 
 
+@pytest.mark.lammps
 def test_elastic_collision_conserves_energy(tmp_path):
     t, c, _, _ = _collide(tmp_path, 1.0, 3.0, 1.0)
     ke = 0.5 * np.sum(c["mass"] * (c["vx"] ** 2 + c["vy"] ** 2), axis=1)
     assert_allclose(ke[-1], ke[0], rtol=1e-3)  # dt = t_c / 200
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("ratio", [1, 10, 1000])
 def test_oblique_sliding_collision_tangential_impulse(tmp_path, ratio):
     """A grazing impact slides throughout: tangential impulse = mu_g x normal impulse
@@ -70,6 +73,7 @@ def test_oblique_sliding_collision_tangential_impulse(tmp_path, ratio):
     assert abs(j_t) / j_n == pytest.approx(mu_g, rel=0.02)
 
 
+@pytest.mark.lammps
 def test_time_step_rule_matches_the_deck(tmp_path):
     cfg = config.validate({"name": "t", "sweep": {"alpha": [1.4], "beta_m": [20], "pressure_Pa": [1], "version": ["A"]},
                            "fsd": {"total_area_m2": 1e5}})
@@ -81,6 +85,7 @@ def test_time_step_rule_matches_the_deck(tmp_path):
     assert_allclose(contact.binary_contact_time_s(920 * 0.5 * np.pi / 2, K_N), 1.69e-3, rtol=0.01)
 
 
+@pytest.mark.lammps
 def test_deck_refuses_a_time_step_above_the_limit_it_is_passed(tmp_path):
     """The deck's refusal uses the limit the workflow passes (contact.DT_SAFETY_MAX), not its own copy."""
     import subprocess

@@ -97,6 +97,7 @@ def test_lees_edwards_counts_profiles_and_timeseries():
     assert dumps.check_run_dir(DATA / "lees_edwards").window_samples == [20]
 
 
+@pytest.mark.lammps
 def test_output_counts_are_what_lammps_writes(tmp_path):
     """Outputs every n steps land on the multiples of n in [start, end] of each run, the
     set-up step included, so a window starting on a multiple repeats the spin-up's last row."""

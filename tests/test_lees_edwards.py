@@ -24,6 +24,7 @@ def le_run(tmp_path_factory):
     return cfg, d, steps, profiles
 
 
+@pytest.mark.lammps
 def test_target_inertial_numbers_become_shear_rates(le_run):
     cfg, d, steps, _ = le_run
     info = json.loads((d / "fsd.json").read_text())
@@ -33,6 +34,7 @@ def test_target_inertial_numbers_become_shear_rates(le_run):
     assert_allclose(steps.inertial_number, steps.inertial_number_target, rtol=0.1)
 
 
+@pytest.mark.lammps
 def test_sigma22_holds_the_target_pressure(le_run):
     _, _, steps, _ = le_run
     # Tolerance 5 %: the height feedback's steady error plus window noise.
@@ -40,6 +42,7 @@ def test_sigma22_holds_the_target_pressure(le_run):
     assert steps.pressure_held.all()
 
 
+@pytest.mark.lammps
 def test_time_averaged_velocity_profile_is_linear(le_run):
     _, d, steps, profiles = le_run
     for k, row in steps.iterrows():
@@ -52,6 +55,7 @@ def test_time_averaged_velocity_profile_is_linear(le_run):
         assert_allclose(slope, row.gamma_dot_per_s, rtol=0.15)
 
 
+@pytest.mark.lammps
 def test_mu_positive_and_rises_with_I(le_run):
     _, _, steps, _ = le_run
     assert np.all(steps.mu > 0) and np.all(steps.p_c_Pa > 0)

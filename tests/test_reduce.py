@@ -7,11 +7,11 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate
 
-from floerheo import reduce, stress
+from floerheo import blocking, reduce, stress
 from floerheo.dumps import Frame
 
 RHO, H_ICE = 920.0, 0.5
-ALT = np.array([1, -1, 1, -1, 1, -1, 1, -1], float)   # 8 samples: one blocking level, se = std/sqrt(8)
+ALT = np.array([1, -1, 1, -1, 1, -1, 1, -1], float)   # 8 samples
 PAIRS = np.array([1, 1, -1, -1, 1, 1, -1, -1], float)
 
 
@@ -21,7 +21,8 @@ def cfg(test_cfg):
 
 
 def se8(x):
-    return np.std(x, ddof=1) / np.sqrt(len(x))
+    """Standard error of the mean of an 8-sample series (its closed forms: tests/test_blocking.py)."""
+    return blocking.block_standard_error(x)
 
 
 # -- A column pack: frozen floes (type 1), layer floes (2), rigid top floes (3) -----------------
@@ -179,7 +180,7 @@ def test_creep_is_quasi_static(cfg):
 
 
 def test_accelerating_top_is_not_steady(cfg):
-    r = row(cfg, v_top=2.0 + 0.1 * np.arange(8))  # V_top drifts through the window
+    r = row(cfg, v_top=2.0 + 0.05 * ALT + 1.0 * (np.arange(8) >= 4))  # V_top jumps halfway through
     assert not r["steady"] and not r["quasi_static"] and r["usable"]
 
 

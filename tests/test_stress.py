@@ -2,6 +2,7 @@
 kinetic and rotational parts against hand-computed values."""
 
 import numpy as np
+import pytest
 import pandas as pd
 from numpy.testing import assert_allclose
 
@@ -11,6 +12,7 @@ from floerheo.dumps import read_custom_dump
 from .conftest import DECKS, run_lmp
 
 
+@pytest.mark.lammps
 def test_contact_stress_equals_summed_stress_atom(tmp_path, test_cfg, prepared_pack):
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m
     variables = {**contact.material_variables(test_cfg), **contact.neighbor_variables(test_cfg, radii),
