@@ -100,3 +100,73 @@ def test_deck_refuses_a_time_step_above_the_limit_it_is_passed(tmp_path):
     assert run(0.05, 0.04).returncode != 0
     assert "dt_safety = 0.05 exceeds the stability limit 0.04" in (tmp_path / "log.lammps").read_text()
     assert run(0.05, contact.DT_SAFETY_MAX).returncode == 0
+
+
+# -- The contact and time-step rules in closed form (no LAMMPS) --------------------------------
+
+def rules_cfg(**numerics):
+    """E 1 GPa, h 0.5 m, nu 0.3, rho 920 kg/m^3; pressures 6 and 2 kPa; ocean at (0.3, 0.4) m/s."""
+    return {"floe": {"youngs_modulus_Pa": 1.0e9, "thickness_m": 0.5, "poisson_ratio": 0.3, "density_kg_m3": 920.0,
+                     "friction": 0.7, "restitution": 0.5, "tangential_damping_ratio": 0.25},
+            "numerics": {"stiffness_scale": 1.0e-3, "dt_safety": 0.02, "neighbor": "multi", "skin_d_min": 0.5,
+                         **numerics},
+            "sweep": {"pressure_Pa": [6000.0, 2000.0]},
+            "ocean": {"density_kg_m3": 1027.0, "drag_coefficient": 5.0e-3, "velocity_m_s": [0.3, 0.4]}}
+
+
+def test_stiffness_rules_in_closed_form():
+    cfg = rules_cfg()
+    assert contact.stiffness_scale(cfg, 6000.0) == 1.0e-3
+    assert_allclose(contact.normal_stiffness_N_m(cfg), 1.0e-3 * 1.0e9 * 0.5)
+    assert_allclose(contact.tangential_stiffness_N_m(cfg), 5.0e5 * 2 * (1 - 0.09) / (1.7 * 1.3))
+    assert_allclose(contact.stiffness_number(cfg, 6000.0), 5.0e5 / (6000.0 * 0.5))
+    # k_n = kappa p h: the sweep's smallest pressure without one, never stiffer than E h.
+    by_number = rules_cfg(stiffness_number=200.0)
+    assert_allclose([contact.stiffness_scale(by_number), contact.stiffness_scale(by_number, 6000.0)], [4.0e-4, 1.2e-3])
+    assert_allclose(contact.stiffness_number(by_number, 6000.0), 200.0)
+    assert contact.stiffness_scale(rules_cfg(stiffness_number=1.0e9), 6000.0) == 1.0
+
+
+def test_contact_time_and_time_step_in_closed_form():
+    assert_allclose(contact.binary_contact_time_s(2.0, 8.0), np.pi / 2)          # omega_0 = 2 rad/s
+    assert_allclose(contact.binary_contact_time_s(2.0, 8.0, 1.0), np.pi / 2)
+    assert_allclose(contact.binary_contact_time_s(2.0, 8.0, 0.5), np.sqrt(np.pi**2 + np.log(0.5) ** 2) / 2)
+    assert_allclose(contact.disc_mass_kg([1.0, 2.0], rules_cfg()), 920.0 * 0.5 * np.pi * np.array([1.0, 4.0]))
+    m = 920.0 * 0.5 * np.pi * 1.5**2  # two floes of the smallest radius 1.5 m: m_eff = m / 2
+    assert_allclose(contact.time_step_s(rules_cfg(), 1.5), 0.02 * np.pi * np.sqrt(m / 2 / 5.0e5))
+    assert_allclose(contact.time_step_s(rules_cfg(stiffness_number=200.0), 1.5, 6000.0),
+                    0.02 * np.pi * np.sqrt(m / 2 / (200.0 * 6000.0 * 0.5)))
+
+
+def test_drag_rate_in_closed_form():
+    """rho_w C_dw (|u_ocean| + sqrt(p / rho)) / (rho h); |u_ocean| = 0.5 m/s."""
+    speed = 0.5 + np.sqrt(6000.0 / 920.0)
+    assert_allclose(contact.drag_rate_per_s(rules_cfg(), 6000.0), 1027.0 * 5.0e-3 * speed / (920.0 * 0.5))
+
+
+def test_deck_variables():
+    cfg = rules_cfg()
+    assert contact.material_variables(cfg, 6000.0) == {
+        "h": 0.5, "rho": 920.0, "E": 1.0e9, "nu": 0.3, "mu_g": 0.7, "e_n": 0.5, "x_gamma_t": 0.25,
+        "stiffness_scale": 1.0e-3, "dt_safety": 0.02, "dt_safety_max": contact.DT_SAFETY_MAX}
+    # Collections by factors of 2 from d_min = 2 m, the last just above d_max = 5 m.
+    assert contact.collection_bounds_m(2.0, 5.0) == [4.0, 5.0 * 1.001]
+    assert contact.collection_bounds_m(1.0, 9.0) == [2.0, 4.0, 8.0, 9.0 * 1.001]
+    assert contact.neighbor_variables(cfg, [1.0, 2.5, 1.2]) == {
+        "neighbor_style": "multi", "skin": 1.0, "n_collections": 2, "collection_bounds": "4 5.005"}
+    assert contact.neighbor_variables(rules_cfg(neighbor="bin"), [1.0, 2.5]) == {"neighbor_style": "bin", "skin": 1.0}
+
+
+def test_preflight_names_each_too_soft_pressure_with_the_way_out():
+    problems = contact.preflight_problems(rules_cfg(stiffness_scale=1.0e-4))  # kappa 16.7 and 50
+    assert len(problems) == 2
+    assert problems[0] == ("stiffness number k_n/(p h) = 16.7 at sweep.pressure_Pa = 6000 is below 100: overlaps "
+                           "would exceed ~1 % of a diameter; raise numerics.stiffness_scale (now 0.0001) to at least "
+                           "0.0006, or set numerics.stiffness_number (at least 100)")
+    assert "k_n/(p h) = 50 at sweep.pressure_Pa = 2000" in problems[1]
+    soft = rules_cfg(stiffness_scale=1.0)
+    soft["floe"]["youngs_modulus_Pa"] = 1.0e5  # even k_n = E h is too soft at 6 and 2 kPa
+    assert contact.preflight_problems(soft)[0].endswith(
+        "even the faithful k_n = E h gives only E/p = 16.7: lower sweep.pressure_Pa to at most 1000 Pa or raise "
+        "floe.youngs_modulus_Pa to at least 6e+05 Pa")
+    assert contact.preflight_problems(rules_cfg()) == []  # kappa 167 and 500

@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from floerheo import config, fsd, lees_edwards, prepare
+import pandas as pd
+
+from floerheo import blocking, config, fsd, lees_edwards, prepare
 
 from .conftest import REPO
 
@@ -61,3 +63,132 @@ def test_mu_positive_and_rises_with_I(le_run):
     assert np.all(steps.mu > 0) and np.all(steps.p_c_Pa > 0)
     assert steps.mu.iloc[-1] > steps.mu.iloc[0] - 2 * np.hypot(steps.mu_se.iloc[0], steps.mu_se.iloc[-1])
 
+
+
+# -- The reduction on a constructed run whose rows are known in closed form (no LAMMPS) -------
+
+H_ICE, RHO = 0.5, 920.0
+ALT = np.array([1, -1, 1, -1, 1, -1, 1, -1], float)
+PAIRS = np.array([1, 1, -1, -1, 1, 1, -1, -1], float)
+STEP = (np.arange(8) >= 4) - 0.5  # a jump of the pressure halfway through the window
+TARGETS = [0.05, 0.01]            # unsorted on purpose: rate k is the k-th smallest
+GDOT = [0.004, 0.02]              # imposed rates [1/s]
+LAYER = [0.0041, 0.0195]          # mean profile slopes [1/s]
+TAU = [1800.0, 2400.0]            # contact shear stress [Pa]: mu 0.3 and 0.4
+FSD_INFO = {"d_a_truncated_m": 2.0, "d_a_sample_m": 1.8, "d_a_closed_form_m": 2.5}
+X_OVER_H = np.array([0.125, 0.375, 0.625, 0.875])
+COUNTS = np.array([2, 3, 3, 0])  # the empty top chunk's (outlier) value must not count
+
+
+def _pressure(k):
+    """Rate 0 holds 6000 Pa; rate 1 jumps by 1000 Pa halfway (not steady)."""
+    return 6000 + 100 * ALT + (1000 * STEP if k else 0)
+
+
+def write_run(d):
+    """cell.json, timeseries.txt and profile_k.txt of a two-rate run, 8 window samples per rate
+    (after two spin-up rows whose values must not count)."""
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "cell.json").write_text(json.dumps({"L_x1_m": 100.0, "L_x2_0_m": 50.0, "n_rates": 2,
+                                             "timeseries_per_window": 8, "pressure_target_Pa": 6000.0}))
+    cols = ("step time_s rate_index phase gamma_dot_per_s strain L_x1_m L_x2_m P_xx_Nm P_yy_Nm P_xy_Nm "
+            "Pk_xx_Nm Pk_yy_Nm Pk_xy_Nm erot_J phi")
+    rows, step = [], 0
+    for k in range(2):
+        p = _pressure(k)
+        L_x2 = 50.0 + 0.5 * ALT
+        window = np.column_stack([
+            L_x2, H_ICE * (p - 100), H_ICE * (p + 100), -H_ICE * (TAU[k] + 60 * PAIRS),  # s11 = -(p - 100), s22 = -(p + 100)
+            np.full(8, H_ICE * 20), np.full(8, H_ICE * 40), np.full(8, -H_ICE * 5),  # p_k 30 Pa, tau_k 5 Pa
+            100.0 * L_x2 * H_ICE * 10, 0.8 + 0.01 * ALT])  # p_rot -10 Pa, phi
+        spin = np.full((2, 9), 9e3)
+        for phase, block in ((0, spin), (1, window)):
+            for values in block:
+                step += 100
+                t = step * 0.1
+                rows.append([step, t, k, phase, GDOT[k], GDOT[k] * t, 100.0, *values])
+    (d / "timeseries.txt").write_text(f"# {cols}\n" + "\n".join(" ".join(f"{v:.12g}" for v in r) for r in rows) + "\n")
+    for k in range(2):
+        lines = ["# Chunk-averaged data", "# Timestep Number-of-chunks Total-count", "# Chunk Coord1 Ncount vx"]
+        for j in range(8):
+            u = (LAYER[k] + 1e-4 * ALT[j]) * X_OVER_H * 50.0
+            u[-1] = 99.0
+            lines.append(f"{j} 4 {COUNTS.sum()}")
+            lines += [f"  {c + 1} {X_OVER_H[c]} {COUNTS[c]} {u[c]:.12g}" for c in range(4)]
+        (d / f"profile_{k}.txt").write_text("\n".join(lines) + "\n")
+    return d
+
+
+@pytest.fixture(scope="module")
+def constructed(tmp_path_factory, test_cfg):
+    cfg = {**test_cfg, "lees_edwards": {**test_cfg["lees_edwards"], "inertial_numbers": TARGETS}}
+    d = write_run(tmp_path_factory.mktemp("le_constructed") / "run")
+    steps, profiles = lees_edwards.reduce_run(d, FSD_INFO, cfg)
+    return cfg, steps, profiles
+
+
+def se8(x):
+    """Standard error of the mean of an 8-sample series (its closed forms: tests/test_blocking.py)."""
+    return blocking.block_standard_error(x)
+
+
+def test_lees_edwards_rows_in_closed_form(constructed):
+    _, steps, _ = constructed
+    assert steps.theta_index.tolist() == [0, 1] and steps.theta_deg.isna().all()
+    assert_allclose(steps.inertial_number_target, [0.01, 0.05])
+    assert steps.n_frames.tolist() == [8, 8]
+    assert_allclose(steps.window_s, 70.0)
+    assert_allclose(steps.strain_window, [GDOT[0] * 70, GDOT[1] * 70])
+    assert_allclose(steps.L_x2_m, 50.0)
+    assert_allclose(steps.gamma_dot_per_s, GDOT)
+    assert_allclose(steps.gamma_dot_se, 0.0)
+    assert_allclose(steps.gamma_dot_layer_per_s, LAYER)
+    assert_allclose(steps.gamma_dot_layer_se, se8(1e-4 * ALT))
+    assert_allclose(steps.p_c_Pa, 6000.0)
+    assert_allclose(steps.p_c_se, [se8(100 * ALT), se8(100 * ALT + 1000 * STEP)])
+    assert_allclose(steps.tau_c_Pa, TAU)
+    assert_allclose(steps.tau_c_se, se8(60 * PAIRS))
+    assert_allclose(steps.sigma_c_11_Pa, -5900.0)
+    assert_allclose(steps.sigma_c_22_Pa, -6100.0)
+    assert_allclose(steps[["p_k_Pa", "tau_k_Pa", "p_rot_Pa"]].to_numpy(), [[30.0, 5.0, -10.0]] * 2)
+    assert_allclose(steps.p_t_Pa, 6020.0)
+    assert_allclose(steps.tau_t_Pa, np.add(TAU, 5.0))
+    assert_allclose(steps.mu, [0.3, 0.4])
+    assert_allclose(steps.mu_t, (np.add(TAU, 5.0)) / 6020.0)
+    assert_allclose(steps.mu_se[0], se8((60 * PAIRS - 0.3 * 100 * ALT) / 6000.0))
+    assert_allclose([steps.phi[0], steps.phi_se[0]], [0.8, se8(0.01 * ALT)])
+    assert steps.steady.tolist() == [True, False]  # the jump of rate 1's pressure is a drift
+    assert not steps.quasi_static.any()
+    # I = d gamma_dot sqrt(rho / p): truncated d_a (2 m) and the layer rate by default.
+    scale = np.sqrt(RHO / 6000.0)
+    assert_allclose(steps.inertial_number, 2.0 * np.array(LAYER) * scale)
+    assert_allclose(steps.inertial_number_boundary_rate, 2.0 * np.array(GDOT) * scale)
+    assert_allclose(steps.inertial_number_sample, 1.8 * np.array(LAYER) * scale)
+    assert_allclose(steps.inertial_number_closed_form, 2.5 * np.array(LAYER) * scale)
+    assert_allclose(steps.sigma_22_over_p, 6100.0 / 6000.0)
+    assert_allclose(steps.floes_across_layer, 25.0)
+    assert steps.usable.all() and steps.pressure_held.all()
+
+
+def test_lees_edwards_profiles_in_closed_form(constructed):
+    _, _, profiles = constructed
+    assert profiles.theta_index.tolist() == [0] * 4 + [1] * 4 and profiles.theta_deg.isna().all()
+    assert_allclose(profiles.gamma_dot_per_s, np.repeat(GDOT, 4))
+    first = profiles[profiles.theta_index == 0]
+    assert_allclose(first.x2_over_H, X_OVER_H)
+    assert_allclose(first.u1_m_s[:3], LAYER[0] * X_OVER_H[:3] * 50.0)
+    assert_allclose(first.u1_se[:3], 1e-4 * X_OVER_H[:3] * 50.0 * np.std(ALT, ddof=1) / np.sqrt(8))
+    assert_allclose(first.n_samples, 8 * COUNTS)
+
+
+def test_shear_rates_from_the_target_inertial_numbers(test_cfg):
+    cfg = {**test_cfg, "lees_edwards": {**test_cfg["lees_edwards"], "inertial_numbers": TARGETS}}
+    assert_allclose(lees_edwards.shear_rates_per_s(cfg, 6000.0, 2.0), [I * np.sqrt(6000.0 / RHO) / 2.0 for I in (0.01, 0.05)])
+
+
+def test_profile_linearity_closed_form():
+    """u = x^2 on x = 0, 1/2, 1: the best line is x - 1/12; the largest residual is 1/6."""
+    profile = pd.DataFrame({"x2_over_H": [0.0, 0.5, 1.0], "u1_m_s": [0.0, 0.25, 1.0]})
+    assert_allclose(lees_edwards.profile_linearity(profile, 0.1, 20.0), (1 / 6) / (0.1 * 20.0))
+    profile["u1_m_s"] = 3.0 - 2.0 * profile.x2_over_H
+    assert_allclose(lees_edwards.profile_linearity(profile, 0.1, 20.0), 0.0, atol=1e-12)

@@ -1,14 +1,17 @@
 """The wall mode's reduction on constructed inputs whose answers are known in closed form:
 frames and contacts of a small floe column pack, and window time series."""
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate
 
-from floerheo import blocking, reduce, stress
-from floerheo.dumps import Frame
+from floerheo import blocking, dumps, reduce, stress
+from floerheo.dumps import Frame, TruncatedOutputError
 
 RHO, H_ICE = 920.0, 0.5
 ALT = np.array([1, -1, 1, -1, 1, -1, 1, -1], float)   # 8 samples
@@ -206,3 +209,227 @@ def test_too_few_floes_across_the_layer(cfg):
     series, win = window()
     r = reduce.window_row(series, series, win, CELL, cfg, {**LENGTHS, "truncated": 20.0})  # 50 m / 20 m = 2.5
     assert not r["enough_floes"] and not r["usable"] and r["unusable_reason"] == "too few floes across the layer"
+
+
+# -- Closed forms that single out each factor of the reduction (bench/mutation/README.md) --------
+
+C_FLUCT, D_FLUCT, W_SPIN = 0.1, 0.05, 0.2  # [m/s], [m/s], [rad/s]
+U_MEAN = (0.02, 0.03)  # the layer's mean velocity [m/s]
+M_LAYER = RHO * H_ICE * np.pi * RADII[[1, 4]] ** 2  # masses [kg] of the layer floes 2 (r 1) and 5 (r 1.5)
+
+
+def fluctuating_frame(step=0):
+    """The column pack with the layer moving at U_MEAN plus fluctuations whose mass-weighted
+    mean is zero (floe 2: 2.25 (c, d), floe 5: -(c, d)), floes 2 and 5 spinning at W_SPIN and
+    2 W_SPIN; the frozen and top floes spin too, but are not in the layer."""
+    vx = np.array([0.0, 2.25 * C_FLUCT, 0.0, 0.0, -C_FLUCT, 0.0]) + U_MEAN[0] * (TYPES == 2)
+    vy = np.array([0.0, 2.25 * D_FLUCT, 0.0, 0.0, -D_FLUCT, 0.0]) + U_MEAN[1] * (TYPES == 2)
+    omega = np.array([W_SPIN, W_SPIN, W_SPIN, 0.0, 2 * W_SPIN, W_SPIN])
+    return Frame(step=step, ids=IDS, types=TYPES, radius_m=RADII, x_m=X, y_m=Y, vx_m_s=vx, vy_m_s=vy, omega_rad_s=omega)
+
+
+def test_kinetic_and_rotational_stress_of_the_column_pack(cfg):
+    """Two profile bins over the layer's 3.5 m; both layer floes (at 2 and 2.5 m) in the upper
+    one, so the fluctuations are the velocities less U_MEAN: p_k = sum m |u'|^2 / (2 V h),
+    tau_k = -sum m u'1 u'2 / (V h), p_rot = -sum I w^2 / (2 V h) with I = m r^2 / 2."""
+    series, profile = reduce.frame_series([fluctuating_frame(0), fluctuating_frame(10)],
+                                          {0: contacts(), 10: contacts()}, CELL, cfg, 2)
+    V = CELL["L_x1_m"] * (28.5 / 8 - 9.5 / 8)
+    u1, u2 = np.array([2.25 * C_FLUCT, -C_FLUCT]), np.array([2.25 * D_FLUCT, -D_FLUCT])
+    assert_allclose(series.p_k_Pa, np.sum(M_LAYER * (u1**2 + u2**2)) / (2 * V * H_ICE))
+    assert_allclose(series.tau_k_Pa, -np.sum(M_LAYER * u1 * u2) / (V * H_ICE))
+    assert_allclose(series.sigma_k_22_Pa, -np.sum(M_LAYER * u2**2) / (V * H_ICE))
+    inertia = 0.5 * M_LAYER * np.array([1.0, 1.5]) ** 2
+    assert_allclose(series.p_rot_Pa, -np.sum(inertia * np.array([W_SPIN, 2 * W_SPIN]) ** 2) / (2 * V * H_ICE))
+    assert_allclose(series.v_fluct_rms_m_s, np.sqrt(np.mean(u1**2 + u2**2)))
+    # The profile: the empty lower bin takes the filled one's mean; variances are unweighted.
+    assert_allclose(profile[["x2_m", "x2_over_H"]].to_numpy(), [[0.875, 0.25], [2.625, 0.75]])
+    assert_allclose(profile[["u1_m_s", "u2_m_s"]].to_numpy(), [U_MEAN, U_MEAN], atol=1e-15)
+    assert np.isnan(profile.var_u1_m2_s2[0])
+    assert_allclose([profile.var_u1_m2_s2[1], profile.var_u2_m2_s2[1]], [np.mean(u1**2), np.mean(u2**2)])
+    assert profile.n_samples.tolist() == [0, 4]
+    assert series.step.tolist() == [0, 10]
+
+
+def test_phi_without_contact_frames_counts_the_floe_area_inside_the_layer(cfg):
+    """Layer from the frozen line (0) to the top body's lower line (3.5 m). Floes crossing a
+    line count with the part inside, from the circular-segment area A(t) = r^2 (pi/2 + asin(t/r))
+    + t sqrt(r^2 - t^2) of a disc below a line t above its centre."""
+    series, _ = reduce.frame_series([frame(0)], None, CELL, cfg, 12)
+    col_a = np.pi / 2 + np.pi + (np.pi / 3 - 0.5 * np.sqrt(0.75))              # r 1 at 0, 2, 4 (top cut at -0.5)
+    col_b = np.pi / 2 + 2.25 * (np.pi / 2 + np.arcsin(1 / 1.5)) + np.sqrt(1.25)  # r 1 at 0, r 1.5 at 2.5, r 1 at 5
+    assert_allclose(series.layer_height_m, 3.5)
+    assert_allclose(series.phi, (col_a + col_b) / (CELL["L_x1_m"] * 3.5), rtol=1e-12)
+    assert series.p_c_Pa.isna().all()  # no contact stress without contact frames
+
+
+def test_stress_from_the_summed_stress_atom():
+    """Layer height: frozen line (1 m) to the top's lower line (4.5 m) plus the top's
+    displacement L_x2 - L_x2_0; sigma = S / (L_x1 H h)."""
+    cell = {**CELL, "y_frozen_m": 1.0, "y_top_m": 4.5, "L_x2_0_m": 7.0}
+    win = pd.DataFrame({"L_x2_m": [7.0, 7.5], "S_xx_Nm": [-140.0, -200.0], "S_yy_Nm": [-280.0, -400.0],
+                        "S_xy_Nm": [70.0, 80.0]})
+    assert_allclose(reduce.layer_thickness_m(win.L_x2_m, cell), [3.5, 4.0])
+    s = reduce.layer_stress_series(win, cell, H_ICE)
+    V = CELL["L_x1_m"] * np.array([3.5, 4.0])  # 70, 80 m^2
+    assert_allclose(s.sigma_c_11_Pa, [-140 / 70 / H_ICE, -200 / 80 / H_ICE])
+    assert_allclose(s.sigma_c_22_Pa, [-280 / 70 / H_ICE, -400 / 80 / H_ICE])
+    assert_allclose(s.p_c_Pa, [3 / H_ICE, 3.75 / H_ICE])
+    assert_allclose(s.tau_c_Pa, [1 / H_ICE, 1 / H_ICE])
+    assert list(s.columns) == ["p_c_Pa", "tau_c_Pa", "sigma_c_11_Pa", "sigma_c_22_Pa"]
+
+
+def test_drag_term_clips_floes_outside_the_layer_and_uses_the_ocean_velocity(cfg):
+    """Layer floes below the bottom line count at z = 0, above the top at z = H; the drag is
+    on the velocity relative to the ocean."""
+    moving = {**cfg, "ocean": {**cfg["ocean"], "velocity_m_s": [0.5, 0.0]}}
+    fr = frame(0, vx_layer=np.full(6, 1.0))
+    z = np.array([0.0, -1.0, 9.0, 0.0, 5.0, 9.0])  # layer floes 2 (below) and 5 (above H = 2)
+    k = np.pi * RADII**2 * 1027.0 * 5e-3
+    D = -k * 0.5**2  # |u - u_w| (u - u_w) with u - u_w = 0.5 m/s
+    expected = (D[[2, 5]].sum() + D[4] * 2.0 / 2.0) / (CELL["L_x1_m"] * H_ICE)
+    assert_allclose(reduce.drag_shear_stress(fr, z, 2.0, CELL["L_x1_m"], moving), expected)
+
+
+# The columns of steps.csv, the same in both shear modes (rheology.csv is built from them);
+# the Lees-Edwards mode adds its target I and window strain, the wall mode its kinetic
+# stress reference's details are the same words.
+STEPS_COLUMNS = sorted("""theta_index theta_deg n_frames window_s v_top_mean v_top_var v_top_se L_x2_m
+    gamma_dot_per_s gamma_dot_se gamma_dot_layer_per_s gamma_dot_layer_se p_c_Pa p_c_se tau_c_Pa tau_c_se
+    tau_c_antisym_Pa sigma_c_11_Pa sigma_c_22_Pa p_k_Pa tau_k_Pa p_rot_Pa p_t_Pa tau_t_Pa mu mu_se mu_t phi
+    phi_se v_fluct_rms_m_s quasi_static steady kinetic_stress_reference contact_stress_source control_volume
+    inertial_length_m inertial_length_definition shear_rate_per_s shear_rate_definition inertial_number
+    inertial_number_se inertial_number_truncated inertial_number_sample inertial_number_closed_form
+    inertial_number_layer_rate inertial_number_boundary_rate sigma_22_over_p pressure_held phi_valid
+    floes_across_layer enough_floes usable unusable_reason""".split())
+WALL_ONLY = sorted("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance".split())
+
+
+def test_window_row_has_the_steps_columns(cfg):
+    assert sorted(row(cfg)) == sorted(set(STEPS_COLUMNS + WALL_ONLY) - {"theta_index", "contact_stress_source",
+                                                                       "control_volume"})
+
+
+def test_kinetic_and_rotational_parts_enter_the_total_stress(cfg):
+    series, win = window()
+    series = series.assign(p_k_Pa=30.0, tau_k_Pa=5.0, p_rot_Pa=-10.0, v_fluct_rms_m_s=0.25)
+    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS)
+    assert_allclose([r["p_k_Pa"], r["tau_k_Pa"], r["p_rot_Pa"], r["v_fluct_rms_m_s"]], [30.0, 5.0, -10.0, 0.25])
+    assert_allclose([r["p_t_Pa"], r["tau_t_Pa"]], [6020.0, 3005.0])
+    assert_allclose([r["mu"], r["mu_t"]], [0.5, 3005.0 / 6020.0])
+    assert_allclose(r["momentum_balance"], 3005.0 / 3000.0)
+    assert_allclose([r["window_s"], r["v_top_mean"], r["v_top_var"], r["L_x2_m"], r["layer_height_m"]],
+                    [70.0, 2.0, np.var(0.1 * ALT, ddof=1), 100.0, 50.0])
+    assert_allclose([r["v_top_se"], r["tau_c_se"], r["phi_se"]], [se8(0.1 * ALT), se8(60 * PAIRS), 0.0])
+    assert_allclose([r["sigma_c_11_Pa"], r["sigma_c_22_Pa"], r["tau_c_antisym_Pa"]], [-12000 + 5940.0, -5940.0, 0.0])
+    # The momentum balance counts tau^c + tau^k: 2700 + 300 is in balance, 2700 alone is not.
+    kinetic = series.assign(tau_c_Pa=2700.0 + 0 * PAIRS, tau_k_Pa=300.0)
+    assert reduce.window_row(kinetic, kinetic, win, CELL, cfg, LENGTHS)["steady"]
+    assert not row(cfg, tau=2650.0 + 0 * PAIRS)["steady"]
+
+
+def test_quasi_static_threshold_is_the_squared_mean_velocity(cfg):
+    """var(V_top) (ddof 1) against mean(V_top)^2, on either side of the threshold."""
+    var = np.var(ALT, ddof=1)  # 8/7
+    assert row(cfg, v_top=np.sqrt(var) * 1.01 + ALT)["quasi_static"] is False
+    assert row(cfg, v_top=np.sqrt(var) * 0.99 + ALT)["quasi_static"] is True
+    # ddof = 2 gives 8/6 > 1.01^2 8/7: the estimator matters.
+    assert row(cfg, v_top=np.sqrt(8 / 6.5) + ALT)["quasi_static"] is False
+
+
+def test_the_reduction_does_not_depend_on_where_the_cell_sits(cfg):
+    """The same pack 1 m higher (frozen line at 1 m): the same series."""
+    shifted = {**CELL, "y_frozen_m": 1.0, "y_top_m": 4.5, "ycm_top_0_m": 5.5, "ycm_bottom_0_m": 1.0}
+    up = Frame(step=0, ids=IDS, types=TYPES, radius_m=RADII, x_m=X, y_m=Y + 1.0, vx_m_s=G * Y, vy_m_s=np.zeros(6),
+               omega_rad_s=np.zeros(6))
+    for contacts_of in ({0: contacts()}, None):
+        a, _ = reduce.frame_series([frame(0)], contacts_of, CELL, cfg, 12)
+        b, _ = reduce.frame_series([up], contacts_of, shifted, cfg, 12)
+        pd.testing.assert_frame_equal(a, b)
+
+
+def test_the_top_bodys_height_is_mass_weighted(cfg):
+    """Without contact frames the layer ends at the top body's lower line, which moves with
+    the top's centre of mass: top floes of radii 1 and 2 at 4.2 and 5 m (centre of mass 4.84 m,
+    4.5 m at the start) put it at 3.5 + 0.34 m."""
+    radii = np.array([1.0, 1.0, 1.0, 1.0, 1.5, 2.0])
+    y = np.array([0.0, 2.0, 4.2, 0.0, 2.5, 5.0])
+    fr = Frame(step=0, ids=IDS, types=TYPES, radius_m=radii, x_m=X, y_m=y, vx_m_s=np.zeros(6), vy_m_s=np.zeros(6),
+               omega_rad_s=np.zeros(6))
+    series, _ = reduce.frame_series([fr], None, CELL, cfg, 12)
+    assert_allclose(series.layer_height_m, 3.5 + (4.2 * 1 + 5.0 * 4) / 5 - 4.5)
+
+
+def test_contact_stress_components_of_the_column_pack(cfg):
+    """Vertical branches: sigma_11 = sigma_21 = 0, so the antisymmetric part is sigma_12 / 2."""
+    series, _ = reduce.frame_series([frame(0)], {0: contacts()}, CELL, cfg, 12)
+    assert_allclose(series.sigma_c_11_Pa, 0.0, atol=1e-15)
+    assert_allclose(series.tau_c_antisym_Pa, 0.5 * series.tau_c_Pa)
+    assert_allclose(series.area_m2, CELL["L_x1_m"] * (28.5 / 8 - 9.5 / 8))
+
+
+# -- reduce_run on the committed reference run (tests/data/wall) ----------------------------------
+
+WALL = Path(__file__).resolve().parent / "data" / "wall"
+FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 20.0}
+
+
+def test_reduce_run_takes_each_theta_steps_window(cfg):
+    steps, profiles = reduce.reduce_run(WALL, FSD_INFO, cfg)
+    ts = dumps.read_timeseries(WALL / "timeseries.txt")
+    assert sorted(steps) == sorted(STEPS_COLUMNS + WALL_ONLY)
+    assert steps.theta_index.tolist() == [0, 1] and (steps.n_frames == 4).all()
+    for k in (0, 1):
+        win = ts[(ts.theta_index == k) & (ts.phase == 1)]
+        assert_allclose(steps.theta_deg[k], win.theta_deg.iloc[0])
+        assert_allclose([steps.v_top_mean[k], steps.L_x2_m[k]], [win.v_top_m_s.mean(), win.L_x2_m.mean()])
+        assert_allclose(steps.window_s[k], win.time_s.iloc[-1] - win.time_s.iloc[0])
+    assert (steps.contact_stress_source == "contact frames").all()
+    assert (steps.control_volume == reduce.CONTROL_VOLUME[True]).all()
+    assert (steps.drag_shear_Pa == 0).all()  # version A: no drag
+    assert list(profiles.columns[:2]) == ["theta_index", "theta_deg"]
+    n_bins = cfg["reduce"]["profile_bins"]
+    assert profiles.theta_index.tolist() == [0] * n_bins + [1] * n_bins
+    assert_allclose(profiles.theta_deg, np.repeat(steps.theta_deg, n_bins))
+    assert profiles.index.tolist() == list(range(2 * n_bins))
+
+
+def test_reduce_run_of_version_b_takes_the_drag_into_the_balance(cfg):
+    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg, version="B")
+    assert (steps.drag_shear_Pa != 0).all()  # the ocean current of the test config drags the floes along
+    assert_allclose(steps.tau_expected_Pa, 6000.0 * np.tan(np.radians(steps.theta_deg)) + steps.drag_shear_Pa)
+
+
+def test_reduce_run_without_contact_frames_uses_the_summed_stress_atom(cfg, tmp_path):
+    """p^c = -(S_xx + S_yy) / (2 L_x1 H h), H = y_top - y_frozen + L_x2 - L_x2_0 per sample."""
+    run = Path(shutil.copytree(WALL, tmp_path / "wall"))
+    for f in run.glob("contacts_*.dump"):
+        f.unlink()
+    steps, _ = reduce.reduce_run(run, FSD_INFO, cfg)
+    assert (steps.contact_stress_source == "summed stress/atom time series").all()
+    assert (steps.control_volume == reduce.CONTROL_VOLUME[False]).all()
+    ts = dumps.read_timeseries(run / "timeseries.txt")
+    cell = dumps.read_cell(run / "cell.json")
+    for k in (0, 1):
+        w = ts[(ts.theta_index == k) & (ts.phase == 1)]
+        V = cell["L_x1_m"] * (cell["y_top_m"] - cell["y_frozen_m"] + w.L_x2_m - cell["L_x2_0_m"])
+        assert_allclose(steps.p_c_Pa[k], np.mean(-(w.S_xx_Nm + w.S_yy_Nm) / (2 * V * H_ICE)))
+        assert_allclose(steps.tau_c_Pa[k], np.mean(w.S_xy_Nm / (V * H_ICE)))
+
+
+def _drop_last_frame(path: Path) -> None:
+    lines = path.read_text().splitlines(keepends=True)
+    last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: TIMESTEP"))
+    path.write_text("".join(lines[:last]))
+
+
+def test_reduce_run_counts_the_contact_frames_and_samples(cfg, tmp_path):
+    run = Path(shutil.copytree(WALL, tmp_path / "wall"))
+    _drop_last_frame(run / "contacts_1.dump")
+    with pytest.raises(TruncatedOutputError, match="contacts_1.dump"):
+        reduce.reduce_run(run, FSD_INFO, cfg)
+    run = Path(shutil.copytree(WALL, tmp_path / "wall2"))
+    lines = (run / "timeseries.txt").read_text().splitlines(keepends=True)
+    (run / "timeseries.txt").write_text("".join(lines[:-1]))
+    with pytest.raises(TruncatedOutputError, match="timeseries.txt"):
+        reduce.reduce_run(run, FSD_INFO, cfg)

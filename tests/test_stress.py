@@ -54,3 +54,10 @@ def test_binned_profile_removes_a_linear_shear_flow():
     assert_allclose(ux, 0.01 * (np.arange(50) + 0.5) * 2, atol=0.025)
     # Fluctuations about the profile have the imposed thermal variance, not the shear's.
     assert_allclose(np.var(vx - ux[idx]), 0.05**2, rtol=0.1)
+
+
+def test_layer_rate_is_mass_weighted():
+    """Three floes: the mass-weighted least-squares slope, worked out by hand."""
+    z, u, m = np.array([0.0, 1.0, 3.0]), np.array([0.0, 0.1, 0.2]), np.array([1.0, 1.0, 2.0])
+    # weighted means z 1.75, u 0.125; slope = sum m dz du / sum m dz^2 = 0.425 / 6.75
+    assert_allclose(stress.velocity_gradient(z, u, m), 0.425 / 6.75)

@@ -1,0 +1,115 @@
+"""Mutation score per module from a mutmut run (its mutants/ folder), against the committed
+equivalent-mutant list; `make mutation` runs it after mutmut.
+
+    python bench/mutation/score.py             # table and the mutants that survived
+    python bench/mutation/score.py --readme    # also rewrite the table in README.md
+    python bench/mutation/score.py --check     # exit 1 if a mutant survived that is not listed
+
+Score = killed / (mutants - equivalent); a mutant that no fast test reaches ("no tests")
+counts as surviving.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+EQUIVALENT = HERE / "equivalent.txt"
+SAMPLE = HERE / "sample.txt"
+README = HERE / "README.md"
+MARK_BEGIN, MARK_END = "<!-- score:begin -->", "<!-- score:end -->"
+
+# mutmut's exit codes per mutant: 1 and 3 are test failures, the others timeouts (also caught).
+KILLED = {"killed", "timeout"}
+_STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 34: "skipped",
+           36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout", 255: "timeout", None: "not checked"}
+
+
+def _entries(path: Path) -> dict[str, str]:
+    """``name  reason`` lines (# starts a comment line)."""
+    out = {}
+    for line in path.read_text().splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            name, _, reason = line.strip().partition(" ")
+            out[name] = reason.strip()
+    return out
+
+
+def read_equivalent() -> dict[str, str]:
+    """{mutant name: one-line reason it cannot change a result}."""
+    return _entries(EQUIVALENT)
+
+
+def read_sample() -> list[str]:
+    return list(_entries(SAMPLE))
+
+
+def statuses(mutants_dir: Path) -> dict[str, str]:
+    """{mutant name: status} of every mutant mutmut generated."""
+    out = {}
+    for meta in sorted(Path(mutants_dir).rglob("*.py.meta")):
+        for name, code in json.loads(meta.read_text())["exit_code_by_key"].items():
+            out[name] = _STATUS.get(code, "suspicious")
+    return out
+
+
+def module_of(name: str) -> str:
+    return name.split(".")[1]
+
+
+def table(status: dict[str, str], equivalent: dict[str, str]) -> tuple[str, list[str]]:
+    """Markdown table per module, and the survivors not on the equivalent list."""
+    rows = {}
+    survivors = []
+    for name, s in status.items():
+        c = rows.setdefault(module_of(name), Counter())
+        c["mutants"] += 1
+        if name in equivalent:
+            c["equivalent"] += 1
+        elif s in KILLED:
+            c["killed"] += 1
+        elif s == "not checked":
+            c["not checked"] += 1
+        else:
+            c["survived"] += 1
+            survivors.append(name)
+    lines = ["| module | mutants | killed | equivalent | survived | not run | score |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for mod, c in sorted(rows.items()):
+        checked = c["killed"] + c["survived"]
+        score = f"{100 * c['killed'] / checked:.1f} %" if checked else "-"
+        lines.append(f"| {mod}.py | {c['mutants']} | {c['killed']} | {c['equivalent']} | {c['survived']} "
+                     f"| {c['not checked']} | {score} |")
+    return "\n".join(lines), survivors
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--mutants", default=str(REPO / "mutants"), help="mutmut's mutants/ folder")
+    ap.add_argument("--readme", action="store_true", help="rewrite the score table in README.md")
+    ap.add_argument("--check", action="store_true", help="exit 1 on a survivor not on the list")
+    args = ap.parse_args(argv)
+    status = statuses(Path(args.mutants))
+    if not status:
+        print(f"no mutmut results under {args.mutants}: run `make mutation` first", file=sys.stderr)
+        return 2
+    text, survivors = table(status, read_equivalent())
+    print(text)
+    if survivors:
+        print(f"\n{len(survivors)} survived (mutmut show NAME gives the change):")
+        print("\n".join(f"  {n}" for n in survivors))
+    if args.readme:
+        readme = README.read_text()
+        head, _, rest = readme.partition(MARK_BEGIN)
+        _, _, tail = rest.partition(MARK_END)
+        README.write_text(f"{head}{MARK_BEGIN}\n{text}\n{MARK_END}{tail}")
+    return 1 if args.check and survivors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
