@@ -433,3 +433,104 @@ def test_reduce_run_counts_the_contact_frames_and_samples(cfg, tmp_path):
     (run / "timeseries.txt").write_text("".join(lines[:-1]))
     with pytest.raises(TruncatedOutputError, match="timeseries.txt"):
         reduce.reduce_run(run, FSD_INFO, cfg)
+
+
+# -- Thresholds and messages at their edges -------------------------------------------------------
+
+def test_expected_shear_stress_and_momentum_balance_edges():
+    assert_allclose(reduce.expected_shear_stress(6000.0, 45.0), 6000.0)  # no drag by default
+    assert_allclose(reduce.expected_shear_stress(6000.0, 45.0, -500.0), 5500.0)
+    # |tau - tau_e| <= tol |tau_e| + 2 se: 10 <= 5 + 5.2, but not 11.
+    assert reduce.momentum_balanced(110.0, 2.6, 100.0, 0.05)
+    assert not reduce.momentum_balanced(111.0, 2.6, 100.0, 0.05)
+
+
+def test_no_forcing_has_no_momentum_balance(cfg):
+    assert np.isnan(row(cfg, theta=0.0, tau=50 + 0 * PAIRS)["momentum_balance"])
+
+
+def test_drift_test_compares_the_halves_within_twice_their_errors():
+    """Halves of 12 correlated samples (the error's window depends on min_blocks = 4: 3 samples,
+    2 with min_blocks = 5); a step between the halves of 1.96 combined errors is no drift,
+    2.5 is."""
+    noise = np.tile([1.0, 1.0, 1.0, -1.0, -1.0, -1.0], 2)
+    err = np.hypot(blocking.block_standard_error(noise, 4), blocking.block_standard_error(noise, 4))
+    for jump, drift_free in ((1.96, True), (2.5, False)):
+        series = np.concatenate([noise, noise + jump * err])
+        assert reduce.drift_free(series) is drift_free
+    assert blocking.block_standard_error(noise, 4) != blocking.block_standard_error(noise, 5)
+
+
+def test_inertial_number_edges(cfg):
+    lengths = {"truncated": 10.0, "sample": 9.0, "closed_form": 15.0}
+    # A pressure below 1 Pa still gives an inertial number; none at zero pressure.
+    out = reduce.inertial_columns(lengths, {"layer": (0.03, 0.001), "boundary": (0.02, 0.0)}, RHO, 0.5, 0.01, cfg)
+    assert_allclose(out["inertial_number"], 10.0 * 0.03 * np.sqrt(RHO / 0.5))
+    assert_allclose(out["inertial_number_se"], out["inertial_number"] * np.hypot(0.001 / 0.03, 0.5 * 0.01 / 0.5))
+    out = reduce.inertial_columns(lengths, {"layer": (0.03, 0.001), "boundary": (0.02, 0.0)}, RHO, 0.0, 0.01, cfg)
+    assert np.isnan(out["inertial_number"]) and np.isnan(out["inertial_number_se"])
+    # No flow: I = 0, its relative error undefined (0 x inf).
+    with np.errstate(invalid="ignore"):
+        out = reduce.inertial_columns(lengths, {"layer": (0.0, 0.001), "boundary": (0.02, 0.0)}, RHO, 6000.0, 10.0, cfg)
+    assert out["inertial_number"] == 0.0 and np.isnan(out["inertial_number_se"])
+
+
+def test_usability_edges_and_reasons(cfg):
+    red = {**cfg["reduce"], "pressure_tolerance": 0.25, "min_floes_across": 5.0}
+    edge = {**cfg, "reduce": red}
+    good = {"phi": 0.5, "mu": 0.5, "mu_se": 0.01, "inertial_number": 0.1, "inertial_length_m": 10.0}
+    flags = reduce.usability(good, 1.25, 50.0, edge)  # on the edges: |1.25 - 1| = 0.25, 50 / 10 = 5
+    assert flags["pressure_held"] and flags["enough_floes"] and flags["usable"]
+    for phi in (0.0, 1.0):
+        assert not reduce.usability({**good, "phi": phi}, 1.0, 50.0, edge)["phi_valid"]
+    bad = reduce.usability({**good, "phi": 1.0}, 1.5, 40.0, edge)
+    assert bad["unusable_reason"] == "pressure not held; phi outside (0, 1); too few floes across the layer"
+    assert reduce.usability({**good, "mu": np.nan}, 1.0, 50.0, edge)["unusable_reason"] == "mu or I not finite"
+    assert reduce.usability({**good, "mu_se": 0.0}, 1.0, 50.0, edge)["unusable_reason"] == "mu_se not positive"
+
+
+def _scaled(c, factor):
+    c = c.copy()
+    c[:, 4:8] *= factor  # forces
+    return c
+
+
+def test_layer_lines_of_weak_contacts_and_their_failures(cfg):
+    """Forces below 1 N weigh the lines as well; a missing contact frame or a layer without a
+    contact to the bottom is refused with the reason."""
+    weak = _scaled(contacts(), 0.1)
+    heights = [Y]
+    frames = [frame(0)]
+    assert_allclose(reduce.window_layer_lines(frames, {0: weak}, heights, [3.5]), [9.5 / 8, 28.5 / 8])
+    with pytest.raises(ValueError, match="no contact frame at step 0"):
+        reduce.window_layer_lines(frames, {10: weak}, heights, [3.5])
+    top_only = contacts()[[1, 3]]
+    with pytest.raises(ValueError, match="no contact between the sheared layer and the frozen bottom or the "
+                                         "rigid top in a whole window: the layer has come apart"):
+        reduce.window_layer_lines(frames, {0: top_only}, heights, [3.5])
+    with pytest.raises(ValueError, match="the layer has come apart"):
+        reduce.window_layer_lines(frames, {0: contacts()[[0, 2]]}, heights, [3.5])
+
+
+def test_contact_inside_the_layer_adds_all_four_components(cfg):
+    """A contact between the layer floes 2 and 5 (weight 1; branch (10, 0.5) m, force (-1, 0.2) N
+    on floe 2) adds f_a l_b / V: sigma_11 -10/V, sigma_12 -0.5/V, sigma_21 2/V, sigma_22 0.1/V."""
+    inner = np.array([[2, 5, 2, 2, -1.0, 0.0, 0.0, 0.2, X[1] - X[4], Y[1] - Y[4]]])
+    c = np.vstack([contacts(), inner])
+    series, _ = reduce.frame_series([frame(0)], {0: c}, CELL, cfg, 12)
+    V = CELL["L_x1_m"] * (28.5 / 8 - 9.5 / 8)
+    s12 = 0.5 * (4 * T["a"] + 5 * T["b"]) / V - 0.5 / V
+    assert_allclose(series.sigma_c_11_Pa, -10 / V / H_ICE)
+    assert_allclose(series.sigma_c_22_Pa, (-8.0 / CELL["L_x1_m"] + 0.1 / V) / H_ICE)
+    assert_allclose(series.tau_c_Pa, s12 / H_ICE)
+    assert_allclose(series.tau_c_antisym_Pa, 0.5 * (s12 - 2 / V) / H_ICE)
+
+
+def test_reduce_run_with_contact_frames_uses_them(cfg):
+    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg)
+    cell = dumps.read_cell(WALL / "cell.json")
+    counts = dumps.wall_counts(cell)
+    frames = dumps.read_frames(WALL / "frames_0.dump", counts.frames[0])
+    contacts_0 = dumps.read_contacts(WALL / "contacts_0.dump", counts.frames[0])
+    series, _ = reduce.frame_series(frames, contacts_0, cell, cfg, cfg["reduce"]["profile_bins"])
+    assert_allclose([steps.p_c_Pa[0], steps.tau_c_Pa[0]], [series.p_c_Pa.mean(), series.tau_c_Pa.mean()])
