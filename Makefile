@@ -66,6 +66,16 @@ bench-throughput: setup
 bench-shear-modes: setup
 	$(BIN)/python bench/shear_modes/run.py
 
+# Mutation testing of the modules that compute results (bench/mutation/README.md): mutmut,
+# one module at a time with one worker, on the fast tests (no LAMMPS); then the score per module.
+MUTATION_MODULES := reduce lees_edwards stress blocking fit fsd contact config preflight
+
+.PHONY: mutation
+mutation: setup
+	rm -rf mutants
+	for m in $(MUTATION_MODULES); do nice $(BIN)/mutmut run --max-children 1 "floerheo.$$m.*" > /dev/null || exit 1; done
+	$(BIN)/python bench/mutation/score.py --readme
+
 .PHONY: bench-replicas
 bench-replicas: setup
 	nice $(BIN)/python bench/replicas/run.py --kicks 3

@@ -170,3 +170,22 @@ def test_preflight_names_each_too_soft_pressure_with_the_way_out():
         "even the faithful k_n = E h gives only E/p = 16.7: lower sweep.pressure_Pa to at most 1000 Pa or raise "
         "floe.youngs_modulus_Pa to at least 6e+05 Pa")
     assert contact.preflight_problems(rules_cfg()) == []  # kappa 167 and 500
+
+
+def test_rules_at_a_given_pressure_and_on_their_edges():
+    by_number = rules_cfg(stiffness_number=200.0)  # k_n = 200 p h: 6e5 N/m at 6 kPa
+    factor = 2 * (1 - 0.09) / (1.7 * 1.3)
+    assert_allclose(contact.tangential_stiffness_N_m(by_number, 6000.0), 200.0 * 6000.0 * 0.5 * factor)
+    assert_allclose(contact.material_variables(by_number, 6000.0)["stiffness_scale"], 1.2e-3)
+    # A largest floe exactly a power of 2 of the smallest gets no empty collection.
+    assert contact.collection_bounds_m(1.0, 4.0) == [2.0, 4.0 * 1.001]
+    assert contact.neighbor_variables(rules_cfg(), [0.5, 2.0])["skin"] == 0.5 * 1.0  # skin_d_min d_min
+    # kappa exactly at the limit is allowed.
+    assert contact.preflight_problems(rules_cfg(stiffness_number=100.0)) == []
+    # The advice names the scale of the refused pressure, not the sweep's smallest.
+    problems = contact.preflight_problems(rules_cfg(stiffness_number=50.0))
+    assert "raise numerics.stiffness_scale (now 0.0003) to at least 0.0006" in problems[0]
+    # Exactly E = 100 p: the faithful stiffness just suffices, so the advice is to use it.
+    edge = rules_cfg(stiffness_scale=0.5)
+    edge["floe"]["youngs_modulus_Pa"] = 6.0e5
+    assert "raise numerics.stiffness_scale (now 0.5) to at least 1," in contact.preflight_problems(edge)[0]

@@ -119,11 +119,16 @@ def write_run(d):
     return d
 
 
-@pytest.fixture(scope="module")
-def constructed(tmp_path_factory, test_cfg):
-    cfg = {**test_cfg, "lees_edwards": {**test_cfg["lees_edwards"], "inertial_numbers": TARGETS}}
-    d = write_run(tmp_path_factory.mktemp("le_constructed") / "run")
-    steps, profiles = lees_edwards.reduce_run(d, FSD_INFO, cfg)
+def constructed_cfg(test_cfg, **reduce_options):
+    return {**test_cfg, "lees_edwards": {**test_cfg["lees_edwards"], "inertial_numbers": TARGETS},
+            "reduce": {**test_cfg["reduce"], **reduce_options}}
+
+
+@pytest.fixture
+def constructed(tmp_path, test_cfg):
+    """The constructed run, reduced (per test: each test that checks a value runs the reduction)."""
+    cfg = constructed_cfg(test_cfg)
+    steps, profiles = lees_edwards.reduce_run(write_run(tmp_path / "run"), FSD_INFO, cfg)
     return cfg, steps, profiles
 
 
@@ -168,10 +173,31 @@ def test_lees_edwards_rows_in_closed_form(constructed):
     assert_allclose(steps.sigma_22_over_p, 6100.0 / 6000.0)
     assert_allclose(steps.floes_across_layer, 25.0)
     assert steps.usable.all() and steps.pressure_held.all()
+    # The wall mode's columns that have no meaning here are there, empty.
+    assert steps[["v_top_mean", "v_top_var", "v_top_se", "tau_c_antisym_Pa", "v_fluct_rms_m_s"]].isna().all().all()
+    assert (steps.contact_stress_source == "pressure tensor (pair) of the whole cell").all()
+    assert (steps.kinetic_stress_reference == "imposed linear profile (compute temp/deform)").all()
+    assert (steps.control_volume == "the whole periodic cell").all()
+
+
+def test_lees_edwards_rows_have_the_steps_columns(constructed):
+    from .test_reduce import STEPS_COLUMNS
+    assert sorted(constructed[1]) == sorted(STEPS_COLUMNS + ["inertial_number_target", "strain_window"])
+
+
+def test_lees_edwards_inertial_number_on_the_imposed_rate(tmp_path, test_cfg):
+    """The imposed rate has no sampling error: I's error is half the pressure's relative one."""
+    cfg = constructed_cfg(test_cfg, shear_rate="boundary")
+    steps, _ = lees_edwards.reduce_run(write_run(tmp_path / "run"), FSD_INFO, cfg)
+    assert_allclose(steps.inertial_number, 2.0 * np.array(GDOT) * np.sqrt(RHO / 6000.0))
+    assert_allclose(steps.inertial_number_se, steps.inertial_number * 0.5 * steps.p_c_se / 6000.0)
 
 
 def test_lees_edwards_profiles_in_closed_form(constructed):
     _, _, profiles = constructed
+    assert list(profiles.columns) == ["theta_index", "theta_deg", "gamma_dot_per_s", "x2_over_H", "u1_m_s", "u1_se",
+                                      "n_samples"]
+    assert profiles.index.tolist() == list(range(8))
     assert profiles.theta_index.tolist() == [0] * 4 + [1] * 4 and profiles.theta_deg.isna().all()
     assert_allclose(profiles.gamma_dot_per_s, np.repeat(GDOT, 4))
     first = profiles[profiles.theta_index == 0]

@@ -502,6 +502,9 @@ def test_layer_lines_of_weak_contacts_and_their_failures(cfg):
     heights = [Y]
     frames = [frame(0)]
     assert_allclose(reduce.window_layer_lines(frames, {0: weak}, heights, [3.5]), [9.5 / 8, 28.5 / 8])
+    one_newton = _scaled(contacts(), 1 / 8)  # 1 N through each line, exactly
+    assert_allclose(reduce.window_layer_lines(frames, {0: one_newton}, heights, [3.5]), [9.5 / 8, 28.5 / 8])
+    assert_allclose(stress.contact_line_heights(one_newton, IDS, Y)["z_top_m"], 28.5 / 8)
     with pytest.raises(ValueError, match="no contact frame at step 0"):
         reduce.window_layer_lines(frames, {10: weak}, heights, [3.5])
     top_only = contacts()[[1, 3]]

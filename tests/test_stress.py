@@ -61,3 +61,48 @@ def test_layer_rate_is_mass_weighted():
     z, u, m = np.array([0.0, 1.0, 3.0]), np.array([0.0, 0.1, 0.2]), np.array([1.0, 1.0, 2.0])
     # weighted means z 1.75, u 0.125; slope = sum m dz du / sum m dz^2 = 0.425 / 6.75
     assert_allclose(stress.velocity_gradient(z, u, m), 0.425 / 6.75)
+
+
+def test_contact_stress_of_no_contact_one_contact_and_unweighted():
+    empty = np.zeros((0, 10))
+    np.testing.assert_array_equal(stress.contact_stress(empty, 2.0), np.zeros((2, 2)))
+    # One contact: force (1, 2) N on i, x_i - x_j = (-3, -4) m: sigma_ab = f_a l_b / V, weight 1.
+    one = np.array([[1, 2, 2, 2, 0.5, 2.0, 0.5, 0.0, -3.0, -4.0]])
+    assert_allclose(stress.contact_stress(one, 2.0), np.outer([1.0, 2.0], [3.0, 4.0]) / 2.0)
+    assert_allclose(stress.contact_weights(one), [1.0])
+    boundary = np.array([[1, 2, 2, 1, 0, 0, 0, 0, 0, 0], [1, 2, 3, 2, 0, 0, 0, 0, 0, 0], [1, 2, 1, 3, 0, 0, 0, 0, 0, 0]])
+    assert_allclose(stress.contact_weights(boundary), [0.5, 0.5, 0.0])
+
+
+def test_binned_mean_velocity_edges_empty_bins_and_weights():
+    """Mass-weighted bin means; floes outside the edges go to the end bins; an empty bin takes
+    the linear interpolation between its filled neighbours' centres (unequal bins here)."""
+    edges = np.array([0.0, 1.0, 3.0, 4.0])  # centres 0.5, 2, 3.5
+    z = np.array([-0.5, 0.5, 3.5, 4.5])
+    vx, vy = np.array([1.0, 3.0, 10.0, 20.0]), np.array([0.0, 2.0, 4.0, 4.0])
+    m = np.array([0.25, 0.75, 0.5, 0.5])
+    ux, uy, idx = stress.binned_mean_velocity(z, vx, vy, m, edges)
+    assert idx.tolist() == [0, 0, 2, 2]
+    assert_allclose(ux, [2.5, 2.5 + (15.0 - 2.5) * 1.5 / 3.0, 15.0])
+    assert_allclose(uy, [1.5, 1.5 + (4.0 - 1.5) * 1.5 / 3.0, 4.0])
+    ux, uy, idx = stress.binned_mean_velocity(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), edges)
+    assert np.isnan(ux).all() and np.isnan(uy).all()
+
+
+def test_disc_area_below_a_line_and_drag_force():
+    r = 2.0
+    assert_allclose(stress.disc_area_below(r, [-3.0, -r, 0.0, r, 3.0]), [0.0, 0.0, 2 * np.pi, 4 * np.pi, 4 * np.pi])
+    # Drag on the velocity relative to the ocean, (0.7, 0.6) m/s here.
+    fx, fy = stress.drag_force(2.0, 1.0, 1.0, 1027.0, 5e-3, (0.3, 0.4))
+    k = -np.pi * 4.0 * 1027.0 * 5e-3 * np.hypot(0.7, 0.6)
+    assert_allclose([fx, fy], [k * 0.7, k * 0.6])
+
+
+def test_contact_lines_count_the_tangential_x2_force():
+    """Two contacts of layer floes (type 2, ids 1 and 2 at heights 1 and 1.5 m) on the frozen
+    floe 3: x2 forces 1 + 1 N (normal + tangential) at branch midpoint 0.5 m, 2 + 0 N at 1 m."""
+    c = np.array([[1, 3, 2, 1, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0],
+                  [2, 3, 2, 1, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0]])
+    lines = stress.contact_line_heights(c, np.array([1, 2, 3]), np.array([1.0, 1.5, 0.0]))
+    assert_allclose([lines["z_bottom_m"], lines["force_bottom_N"]], [0.75, 4.0])
+    assert np.isnan(lines["z_top_m"]) and lines["force_top_N"] == 0.0
