@@ -6,6 +6,7 @@ tau_int = (1 + a) / (2 (1 - a)) samples."""
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy import stats
 from scipy.signal import lfilter
 
 from floerheo import blocking
@@ -88,3 +89,65 @@ def test_ratio_error_by_linearisation():
     se = blocking.ratio_standard_error(num, den)
     # num/den = 2 + noise/den: the error of the ratio comes from the independent part only.
     assert_allclose(se, 0.5 / 10 / np.sqrt(2000), rtol=0.2)
+
+
+# -- The estimator step by step, against a direct (loop, no FFT) evaluation of its formulas ----
+
+def _reference(x, min_blocks=4):
+    """(se, se_unscaled, tau_int, window, dof, decayed) of the module docstring's recipe."""
+    x = np.asarray(x, float)
+    n = len(x)
+    d = x - x.mean()
+    acov = [np.sum(d[: n - t] * d[t:]) / (n - t) for t in range(n)]
+    rho = np.array(acov) / acov[0]
+    w_max = max(1, n // max(min_blocks, 2))
+    tau = {W: 0.5 + rho[1: W + 1].sum() for W in range(1, w_max + 1)}
+    found = [W for W in tau if W >= 5.0 * tau[W]]
+    w = found[0] if found else w_max
+    if 2 * w + 1 < n:
+        tau_w = max(tau[w], 0.5)
+        se0 = np.sqrt(np.var(x, ddof=1) * 2 * tau_w / n / (1 - (2 * w + 1) / n))
+        dof, decayed = 2 * n / (2 * w + 1), bool(found)
+    else:
+        tau_w, se0, dof, decayed = 0.5, np.sqrt(np.var(x, ddof=1) / n), n - 1.0, False
+    return se0, tau_w, w, dof, decayed, stats.t.ppf(0.975, dof) / stats.norm.ppf(0.975)
+
+
+SERIES = {"alternating": [1.0, -1.0] * 4, "two samples": [1.0, 3.0], "three samples": [1.0, 2.0, 4.0],
+          "slow wave": [1.0, 1.0, 1.0, -1.0, -1.0, -1.0] * 2, "trend": list(np.arange(12.0))}
+
+
+@pytest.mark.parametrize("name", SERIES)
+@pytest.mark.parametrize("min_blocks", [2, 4, 5])
+def test_mean_error_step_by_step(name, min_blocks):
+    se0, tau_w, w, dof, decayed, scale = _reference(SERIES[name], min_blocks)
+    e = blocking.mean_error(SERIES[name], min_blocks)
+    assert_allclose([e.se_unscaled, e.tau_int, e.window, e.dof], [se0, tau_w, w, dof], rtol=1e-12)
+    assert e.decayed is decayed and e.n == len(SERIES[name])
+    assert_allclose(e.se, se0 * scale, rtol=1e-12)
+    assert_allclose(blocking.block_standard_error(SERIES[name], min_blocks), e.se)
+
+
+def test_closed_forms_of_the_shortest_series():
+    """Alternating 8 samples: rho(1) = -1 (per-lag normalisation), no credit for the
+    anticorrelation: tau_int 1/2, W = 1, se^2 = var / n / (1 - 3/8), 16/3 degrees of freedom."""
+    assert_allclose(blocking.autocorrelation([1.0, -1.0] * 4)[:3], [1.0, -1.0, 1.0])
+    e = blocking.mean_error([1.0, -1.0] * 4)
+    assert_allclose([e.se_unscaled, e.tau_int, e.window, e.dof], [np.sqrt(8 / 7 / 8 / (5 / 8)), 0.5, 1, 16 / 3])
+    one = blocking.mean_error([5.0])
+    assert np.isnan([one.se, one.se_unscaled, one.tau_int]).all()
+    assert (one.window, one.dof, one.n, one.decayed) == (0, 0.0, 1, False)
+    # Two samples: the naive error, scaled by t at 1 degree of freedom.
+    two = blocking.mean_error([1.0, 3.0])
+    assert_allclose([two.se_unscaled, two.se], [1.0, 12.7062 / 1.959964], rtol=1e-4)
+
+
+def test_defaults_are_four_blocks():
+    x = SERIES["slow wave"]
+    assert blocking.mean_error(x) == blocking.mean_error(x, 4) != blocking.mean_error(x, 5)
+    assert blocking.block_standard_error(x) == blocking.mean_error(x, 4).se
+    assert blocking.block_standard_error(x, 5) == blocking.mean_error(x, 5).se
+    num, den = np.array(x) + 3.0, np.full(12, 2.0) + 0.1 * np.arange(12)
+    lin = (num - num.mean() / den.mean() * den) / den.mean()
+    assert_allclose(blocking.ratio_standard_error(num, den), blocking.block_standard_error(lin))
+    assert_allclose(blocking.ratio_standard_error(num, den, 5), blocking.block_standard_error(lin, 5))
