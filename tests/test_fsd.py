@@ -110,3 +110,88 @@ def test_inertial_length_is_chosen_in_one_place():
     assert fsd.inertial_length_m({**info, "d_a_closed_form_m": None}, "closed_form") == (40.0, "truncated")
     with pytest.raises(ValueError, match="reduce.inertial_length = 'mean'"):
         fsd.inertial_length_m(info, "mean")
+
+
+# -- Closed forms and edges of the floe-set helpers -------------------------------------------
+
+class _UnitFloes:
+    """Every draw a floe of radius 1 m (area pi); r_min 0.5 m. Its claimed mean area keeps
+    sample_total_area's batch at its smallest, 64 floes."""
+    r_min_m = 0.5
+
+    def sample(self, rng, n):
+        return np.ones(n)
+
+    def mean_area_m2(self):
+        return 100 * np.pi
+
+
+@pytest.mark.parametrize("total_over_pi, expected", [
+    (3.5, [1, 1, 1, np.sqrt(0.5)]),      # the overshooting floe replaced by one of the rest's area
+    (1.5, [1, np.sqrt(0.5)]),
+    (3.2, [1, 1, 1]),                    # the rest (0.2 pi) is below pi r_min^2: dropped
+    (64.5, [1] * 64 + [np.sqrt(0.5)]),   # a second batch, its first floe overshooting
+    (66.5, [1] * 66 + [np.sqrt(0.5)]),
+])
+def test_sample_total_area_step_by_step(total_over_pi, expected):
+    r = fsd.sample_total_area(_UnitFloes(), total_over_pi * np.pi, np.random.default_rng(0))
+    assert_allclose(r, expected)  # largest first
+
+
+def test_uniform_mean_area_closed_form():
+    """d uniform in [8, 12] m: <pi r^2> = pi (6^3 - 4^3) / (3 (6 - 4)) m^2."""
+    assert_allclose(fsd.UniformDiameter(10.0).mean_area_m2(), np.pi * (216 - 64) / 6)
+
+
+def test_tapered_mean_area_and_table():
+    dist = fsd.TaperedPowerLaw(1.4, 20.0, 1.0, 50.0)
+    num = integrate.quad(lambda r: np.pi * r**2 * dist.pdf_unnormalised(r), 1.0, 50.0)[0]
+    den = integrate.quad(lambda r: dist.pdf_unnormalised(r), 1.0, 50.0)[0]
+    assert_allclose(dist.mean_area_m2(), num / den, rtol=1e-4)
+    assert_allclose(dist.inverse_cdf(np.array([0.0, 1.0])), [1.0, 50.0])
+    assert fsd.TaperedPowerLaw(1.4, 20.0, 1.0).r_max_m == 1.0 + 40 * 20.0  # uncapped: 40 beta
+    fsd.TaperedPowerLaw(1.4, 0.5, 0.5)  # small positive beta and r_min are fine
+
+
+@pytest.mark.parametrize("args", [(0.0, 20.0, 1.0), (1.4, 0.0, 1.0), (1.4, 20.0, 0.0), (-1, 20.0, 1.0)])
+def test_tapered_power_law_refuses_non_positive_parameters(args):
+    with pytest.raises(ValueError, match=r"need alpha > 0, beta > 0, r_min > 0; got "):
+        fsd.TaperedPowerLaw(*args)
+
+
+def test_tapered_power_law_refuses_an_empty_range():
+    with pytest.raises(ValueError, match="r_max 1.0 must exceed r_min 1.0"):
+        fsd.TaperedPowerLaw(1.4, 20.0, 1.0, 1.0)
+
+
+def test_inertial_length_falls_back_truncated_then_sample():
+    info = {"d_a_closed_form_m": None, "d_a_truncated_m": None, "d_a_sample_m": 7.0}
+    assert fsd.inertial_length_m(info, "closed_form") == (7.0, "sample")
+    assert fsd.inertial_length_m({**info, "d_a_truncated_m": 8.0}, "closed_form") == (8.0, "truncated")
+    with pytest.raises(ValueError, match="reduce.inertial_length = 'mean': one of truncated, sample, closed_form"):
+        fsd.inertial_length_m(info, "mean")
+    with pytest.raises(ValueError, match="^the floe set's fsd.json has no area-weighted mean diameter$"):
+        fsd.inertial_length_m({}, "sample")
+
+
+def test_summary_of_a_small_set():
+    dist = fsd.TaperedPowerLaw(1.4, 20.0, 0.5, 5.0)
+    s = fsd.summarise([3.0, 2.0, 1.0], "tapered_power_law", 1.4, 20.0, 15 * np.pi, dist).as_dict()
+    assert (s["kind"], s["alpha"], s["beta_m"], s["n_floes"]) == ("tapered_power_law", 1.4, 20.0, 3)
+    assert_allclose([s["total_area_m2"], s["total_area_target_m2"], s["largest_floe_area_fraction"]],
+                    [14 * np.pi, 15 * np.pi, 9 / 14])
+    assert_allclose([s["d_min_m"], s["d_max_m"], s["d_a_sample_m"]], [2.0, 6.0, 2 * 36 / 14])
+
+
+def test_diameter_cap_is_the_smaller_of_the_box_fraction_and_d_max():
+    cfg = _cfg(d_max_box_fraction=0.25)
+    box_cap = 0.25 * np.sqrt(1500.0**2 / cfg["preparation"]["concentration_final"])
+    assert_allclose(fsd.diameter_cap_m(cfg), box_cap)
+    assert_allclose(fsd.diameter_cap_m(_cfg(d_max_box_fraction=0.25, d_max_m=100.0)), 100.0)
+    assert_allclose(fsd.diameter_cap_m(_cfg(d_max_box_fraction=0.25, d_max_m=1000.0)), box_cap)
+
+
+def test_uniform_floe_set_is_summarised_as_uniform():
+    cfg = _cfg(kind="uniform", uniform_d0_m=10.0, total_area_m2=1.0e5)
+    _, summary = fsd.floe_set_radii(cfg, 1.4, 20.0)
+    assert summary.kind == "uniform" and summary.alpha is None and summary.d_a_closed_form_m is None
