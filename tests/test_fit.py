@@ -158,3 +158,66 @@ def test_I_0_outside_the_data_is_not_ok():
 def test_relative_error_threshold(relative_se, ok):
     problems = fit._problems(["a"], [2.0], [2.0 * relative_se], [-10.0], [10.0])
     assert (problems == []) == ok
+
+
+# -- What a fit's JSON says: models, selection, thresholds on their edges ----------------------
+
+def test_fit_records_name_the_models_and_the_selection():
+    df = _synthetic(np.random.default_rng(3))
+    df.loc[:4, "quasi_static"] = True
+    df.loc[5:9, "steady"] = False
+    mu = fit.fit_mu_of_I(df, include_quasi_static=True)
+    assert mu["model"] == "mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)"
+    assert mu["selection"] == {"n_rows": 60, "removed": {"not usable": 0, "not steady": 5, "I <= 0": 0,
+                                                         "no positive finite mu_se": 0},
+                               "unusable_reasons": {}, "include_unsteady": False, "include_quasi_static": True}
+    assert mu["relative_se_threshold"] == fit.MAX_RELATIVE_SE and mu["n_points"] == 55
+    phi = fit.fit_phi_of_I(df, include_unsteady=True)
+    assert phi["linear"]["model"] == "phi = phi_0 - c_phi I"
+    assert phi["tanh"]["model"] == "phi = phi_0 - c_1 tanh(c_2 I^(1/2))"
+    assert phi["selection"]["removed"] == {"not usable": 0, "quasi-static": 5, "I <= 0": 0,
+                                           "no positive finite phi_se": 0}
+    assert phi["selection"]["include_unsteady"] is True and phi["selection"]["include_quasi_static"] is False
+    assert {"phi_0", "c_phi", "phi_0_se", "c_phi_se"} <= set(phi["linear"])
+    assert {"phi_0", "c_1", "c_2", "c_1_se", "c_2_se"} <= set(phi["tanh"])
+    # Degrees of freedom: chi2 / (n - k).
+    assert_allclose(fit.fit_phi_of_I(df)["linear"]["n_points"], 50)
+
+
+def test_selection_edges_and_reasons():
+    df = _synthetic(np.random.default_rng(4), n=6)
+    df.loc[0, "inertial_number"] = 0.0                      # I <= 0
+    df.loc[1, ["usable", "unusable_reason"]] = [False, ""]  # no reason written
+    df.loc[2, ["usable", "unusable_reason"]] = [False, None]
+    kept, sel = fit.select_points(df)
+    assert sel["removed"]["I <= 0"] == 1 and len(kept) == 3
+    assert sel["unusable_reasons"] == {"no reason given": 2}
+    with pytest.raises(ValueError, match=r"^rheology table lacks the column\(s\) mu, mu_se that the fit selection "
+                                         r"needs \(written by the reduction\)$"):
+        fit.select_points(df.drop(columns=["mu", "mu_se"]))
+
+
+def test_parameter_problems_on_their_edges():
+    # A value within 1e-6 (relative) of a bound is at the bound; 1e-5 is not.
+    assert fit._at_bound(1.0 + 1e-7, 1.0, 5.0) and fit._at_bound(5.0 - 1e-7, 1.0, 5.0)
+    assert not fit._at_bound(1.0 + 1e-5, 1.0, 5.0) and not fit._at_bound(5.0 - 1e-5, 1.0, 5.0)
+    assert fit._at_bound(1e-13, 0.0, 5.0) and not fit._at_bound(1e-9, 0.0, 5.0)
+    # A standard error of exactly half the value is not below half of it.
+    assert fit._problems(["a"], [2.0], [1.0], [0.0], [10.0]) == [
+        "a = 2 +- 1: standard error not below 0.5 of the value"]
+    assert fit._problems(["a"], [2.0], [np.inf], [0.0], [10.0]) == ["a has no finite standard error"]
+    assert fit._problems(["a"], [10.0], [1.0], [0.0], [10.0]) == ["a = 10 at the bound of the search [0, 10]"]
+    res = fit._status({"status": "ok", "problems": ["x", "y"]})
+    assert res["status"] == "not constrained: x; y"
+
+
+def test_confidence_band_of_a_straight_line():
+    """phi = phi_0 - c I with covariance C: the band is t_{n-2} sqrt(J C J^T), J = (1, -I)."""
+    params = {"parameters": ["phi_0", "c_phi"], "phi_0": 0.8, "c_phi": 0.5, "n_points": 7,
+              "covariance": [[1e-4, -2e-5], [-2e-5, 4e-5]]}
+    I = np.array([0.0, 0.1, 1.0])
+    lo, hi = fit.confidence_band(rheologies.phi_linear, params, I)
+    var = 1e-4 - 2 * (-2e-5) * I + 4e-5 * I**2
+    from scipy import stats
+    half = stats.t.ppf(0.975, 5) * np.sqrt(var)
+    assert_allclose([lo, hi], [0.8 - 0.5 * I - half, 0.8 - 0.5 * I + half], rtol=1e-6)
