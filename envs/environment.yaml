@@ -21,3 +21,4 @@ dependencies:
       - jsonschema==4.26.0
       - PyYAML==6.0.4
       - pytest==9.2.0
+      - mutmut==3.8.1

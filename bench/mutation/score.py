@@ -26,6 +26,9 @@ MARK_BEGIN, MARK_END = "<!-- score:begin -->", "<!-- score:end -->"
 
 # mutmut's exit codes per mutant: 1 and 3 are test failures, the others timeouts (also caught).
 KILLED = {"killed", "timeout"}
+# Deck set-up, reached by the LAMMPS tests only (tests/test_lees_edwards.py): left out of the score.
+LEFT_OUT = ("floerheo.lees_edwards.x_variables__", "floerheo.lees_edwards.x_run_shear__",
+            "floerheo.lees_edwards.x_output_names__")
 _STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 34: "skipped",
            36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout", 255: "timeout", None: "not checked"}
 
@@ -69,7 +72,9 @@ def table(status: dict[str, str], equivalent: dict[str, str]) -> tuple[str, list
     for name, s in status.items():
         c = rows.setdefault(module_of(name), Counter())
         c["mutants"] += 1
-        if name in equivalent:
+        if name.startswith(LEFT_OUT):
+            c["left out"] += 1
+        elif name in equivalent:
             c["equivalent"] += 1
         elif s in KILLED:
             c["killed"] += 1
@@ -78,13 +83,13 @@ def table(status: dict[str, str], equivalent: dict[str, str]) -> tuple[str, list
         else:
             c["survived"] += 1
             survivors.append(name)
-    lines = ["| module | mutants | killed | equivalent | survived | not run | score |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    lines = ["| module | mutants | killed | equivalent | survived | not run | left out | score |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for mod, c in sorted(rows.items()):
         checked = c["killed"] + c["survived"]
         score = f"{100 * c['killed'] / checked:.1f} %" if checked else "-"
         lines.append(f"| {mod}.py | {c['mutants']} | {c['killed']} | {c['equivalent']} | {c['survived']} "
-                     f"| {c['not checked']} | {score} |")
+                     f"| {c['not checked']} | {c['left out']} | {score} |")
     return "\n".join(lines), survivors
 
 
