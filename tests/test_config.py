@@ -3,6 +3,7 @@
 import copy
 
 import pytest
+from numpy.testing import assert_allclose
 import yaml
 
 from floerheo import config, contact, preflight
@@ -299,3 +300,62 @@ def test_config_files_handed_to_the_workflow_are_checked(tmp_path):
     with pytest.raises(config.ConfigError, match="must be a non-empty mapping"):
         config.check_configfiles([REPO / "config" / "config.yaml", tmp_path / "braces.yaml"])
     config.check_configfiles([REPO / "config" / "config.yaml"])
+
+
+# -- Helpers of the checks, in closed form --------------------------------------------------------
+
+def test_field_names_and_allowed_ranges_in_words():
+    assert config._field_name(("sweep", "alpha", 0)) == "sweep.alpha[0]"
+    assert config._field_name(()) == "<config>"
+    assert config._allowed({"enum": [1, "a"]}) == "one of 1, 'a'"
+    assert config._allowed({"minimum": 0, "exclusiveMaximum": 1}) == "[0, 1)"
+    assert config._allowed({"exclusiveMinimum": 0, "maximum": 2}) == "(0, 2]"
+    assert config._allowed({"exclusiveMinimum": 0}) == "(0, inf)"
+    assert config._allowed({"maximum": 5}) == "(-inf, 5]"
+    assert config._allowed({"type": "number"}) == "type number"
+    assert config._allowed({}) == "type any"
+
+
+def test_theta_steps_and_run_groups():
+    cfg = {"shear": {"theta_start_deg": 0.0, "theta_stop_deg": 10.0, "theta_step_deg": 2.5}}
+    assert_allclose(config.theta_steps_deg(cfg), [0.0, 2.5, 5.0, 7.5, 10.0])  # stop inclusive
+    cfg["shear"]["theta_stop_deg"] = 9.99
+    assert_allclose(config.theta_steps_deg(cfg), [0.0, 2.5, 5.0, 7.5])
+    g = config.RunGroup.from_wildcards("1.4", "20", "6000", "A")
+    assert g == config.RunGroup(1.4, 20.0, 6000.0, "A")
+    assert (g.path, g.floe_set) == ("alpha~1.4/beta~20/p~6000/version~A", "alpha~1.4/beta~20")
+    sweep = {"sweep": {"alpha": [1.4, 2], "beta_m": [20], "pressure_Pa": [6000, 2000], "version": ["A", "B"]}}
+    groups = config.run_groups(sweep)
+    assert [(x.alpha, x.pressure_Pa, x.version) for x in groups[:3]] == [(1.4, 6000.0, "A"), (1.4, 6000.0, "B"),
+                                                                        (1.4, 2000.0, "A")]
+    assert len(groups) == 8 and all(isinstance(x.alpha, float) for x in groups)
+
+
+def _floe_set(**kw):
+    base = dict(alpha=1.4, beta_m=20.0, n_floes=100, r_min_m=1.0, d_max_m=20.0, d_a_m=10.0, box_side_m=100.0,
+                layer_height_m=50.0, min_floes_across=5.0)
+    return preflight.FloeSet(**{**base, **kw})
+
+
+def test_floe_set_usability_in_words():
+    s = _floe_set()
+    assert s.label == "floe set alpha = 1.4, beta = 20 m" and s.floes_across_layer == 5.0
+    assert s.unusable_reason == ""  # exactly the 5 floes across needed
+    assert _floe_set(min_floes_across=6.0).unusable_reason == (
+        "the sheared layer is 50 m high, 5 floes of d_a = 10 m (100 floes); at least 6 are needed "
+        "(reduce.min_floes_across)")
+    assert _floe_set(d_max_m=50.0).unusable_reason == (
+        "its largest floe (d_max = 50 m) spans the whole sheared layer (50 m)")
+
+
+def test_layer_height_and_boundary_floes():
+    wall = {"shear_mode": "wall", "shear": {"frozen_fraction": 0.2, "top_fraction": 0.1},
+            "fsd": {"total_area_m2": 1.0e5}}
+    assert_allclose(preflight._layer_height_m(wall, 100.0), 70.0)
+    assert preflight._layer_height_m({**wall, "shear_mode": "lees_edwards"}, 100.0) == 100.0
+    assert preflight._boundary_problems(wall, _floe_set(n_floes=50)) == []  # 5 floes in the top: enough
+    assert preflight._boundary_problems({**wall, "shear_mode": "lees_edwards"}, _floe_set(n_floes=10)) == []
+    assert preflight._boundary_problems(wall, _floe_set(n_floes=40)) == [
+        "floe set alpha = 1.4, beta = 20 m: 40 floes leave ~4.0 in the rigid top (shear.top_fraction = 0.1) and "
+        "~8.0 in the frozen bottom (shear.frozen_fraction = 0.2); each needs at least 5: raise fsd.total_area_m2 "
+        "to at least ~1.25e+05 m^2 (~50 floes)"]

@@ -93,11 +93,28 @@ def table(status: dict[str, str], equivalent: dict[str, str]) -> tuple[str, list
     return "\n".join(lines), survivors
 
 
+def pick_sample(status: dict[str, str], n: int) -> str:
+    """sample.txt: about n killed mutants, each module's share in proportion to its mutants,
+    every k-th of its killed ones in name order (so a re-pick of the same code is the same)."""
+    killed = sorted(name for name, s in status.items() if s in KILLED and not name.startswith(LEFT_OUT))
+    by_module: dict[str, list[str]] = {}
+    for name in killed:
+        by_module.setdefault(module_of(name), []).append(name)
+    lines = ["# Mutants the test suite runs (tests/test_mutation.py); all were killed when picked",
+             "# (python bench/mutation/score.py --pick-sample N re-picks them after a full run)."]
+    for mod, names in sorted(by_module.items()):
+        share = max(1, round(n * len(names) / len(killed)))
+        lines += names[:: max(1, len(names) // share)][:share]
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mutants", default=str(REPO / "mutants"), help="mutmut's mutants/ folder")
     ap.add_argument("--readme", action="store_true", help="rewrite the score table in README.md")
     ap.add_argument("--check", action="store_true", help="exit 1 on a survivor not on the list")
+    ap.add_argument("--pick-sample", type=int, metavar="N",
+                    help="rewrite sample.txt: N killed mutants, evenly spread over each module's")
     args = ap.parse_args(argv)
     status = statuses(Path(args.mutants))
     if not status:
@@ -108,6 +125,8 @@ def main(argv=None) -> int:
     if survivors:
         print(f"\n{len(survivors)} survived (mutmut show NAME gives the change):")
         print("\n".join(f"  {n}" for n in survivors))
+    if args.pick_sample:
+        SAMPLE.write_text(pick_sample(status, args.pick_sample))
     if args.readme:
         readme = README.read_text()
         head, _, rest = readme.partition(MARK_BEGIN)
