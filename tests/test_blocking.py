@@ -114,6 +114,7 @@ def _reference(x, min_blocks=4):
 
 
 SERIES = {"alternating": [1.0, -1.0] * 4, "two samples": [1.0, 3.0], "three samples": [1.0, 2.0, 4.0],
+          "four samples": [1.0, 2.0, 4.0, 3.0],
           "slow wave": [1.0, 1.0, 1.0, -1.0, -1.0, -1.0] * 2, "trend": list(np.arange(12.0))}
 
 
