@@ -359,3 +359,36 @@ def test_layer_height_and_boundary_floes():
         "floe set alpha = 1.4, beta = 20 m: 40 floes leave ~4.0 in the rigid top (shear.top_fraction = 0.1) and "
         "~8.0 in the frozen bottom (shear.frozen_fraction = 0.2); each needs at least 5: raise fsd.total_area_m2 "
         "to at least ~1.25e+05 m^2 (~50 floes)"]
+
+
+def test_cross_checks_on_their_edges(raw_default_cfg):
+    base = config.validate(copy.deepcopy(raw_default_cfg))
+
+    def problems(changes):
+        cfg = copy.deepcopy(base)
+        for (section, key), value in changes.items():
+            cfg[section][key] = value
+        return config._cross_checks(cfg)
+
+    assert problems({("shear", "theta_stop_deg"): base["shear"]["theta_start_deg"]}) == []  # one theta step
+    c0 = base["preparation"]["concentration_initial"]
+    assert problems({("preparation", "concentration_final"): c0}) == []  # no compression
+    assert problems({("shear", "frozen_fraction"): 0.4, ("shear", "top_fraction"): 0.4}) == [
+        "shear.frozen_fraction + shear.top_fraction must be < 0.8 so a sheared region remains"]  # 0.8 exactly
+    d_min = base["fsd"]["d_min_m"]
+    assert problems({("fsd", "d_max_m"): d_min}) == [f"fsd.d_max_m = {d_min} must be > fsd.d_min_m = {d_min}"]
+
+
+def test_messages_name_keys_patterns_and_types(raw_default_cfg):
+    cfg = copy.deepcopy(raw_default_cfg)
+    cfg["shear"]["theta_max"] = 1
+    cfg["shear"]["theta_min"] = 2
+    with pytest.raises(config.ConfigError) as err:
+        config.validate(cfg)
+    assert "shear: unknown key(s) theta_max, theta_min; allowed keys: frozen_fraction, " in str(err.value)
+    cfg = {**copy.deepcopy(raw_default_cfg), "name": "a b"}
+    with pytest.raises(config.ConfigError, match="name = 'a b': results go to results/<name>/: a plain folder name"):
+        config.validate(cfg)
+    with pytest.raises(config.ConfigError) as err:
+        config.validate({**copy.deepcopy(raw_default_cfg), "name": 1.5})
+    assert "name = 1.5: 1.5 is not of type 'string'" in str(err.value) and "whole number" not in str(err.value)

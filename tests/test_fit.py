@@ -221,3 +221,40 @@ def test_confidence_band_of_a_straight_line():
     from scipy import stats
     half = stats.t.ppf(0.975, 5) * np.sqrt(var)
     assert_allclose([lo, hi], [0.8 - 0.5 * I - half, 0.8 - 0.5 * I + half], rtol=1e-6)
+
+
+def test_fit_edges_failures_and_flags():
+    df = _synthetic(np.random.default_rng(5))
+    # chi2 per degree of freedom from the returned parameters.
+    lin = fit.fit_phi_of_I(df)["linear"]
+    resid = (df.phi - rheologies.phi_linear(df.inertial_number, lin["phi_0"], lin["c_phi"])) / df.phi_se
+    assert_allclose(lin["reduced_chi2"], np.sum(resid**2) / (60 - 2), rtol=1e-6)
+    # The include flags reach the selection of both fits.
+    df2 = df.assign(steady=np.arange(60) >= 5, quasi_static=np.arange(60) < 3)
+    assert fit.fit_mu_of_I(df2, include_unsteady=True)["n_points"] == 57
+    assert fit.fit_phi_of_I(df2, include_quasi_static=True)["selection"]["removed"]["not steady"] == 5
+    assert fit.fit_phi_of_I(df2, include_quasi_static=True)["linear"]["n_points"] == 55
+    # No usable row: nothing fitted, no I range.
+    none = fit.fit_mu_of_I(df.assign(usable=False))
+    assert none["n_points"] == 0 and none["I_range_used"] is None and none["status"].startswith("not fitted")
+    # A start outside the search bounds (phi above 1) fails the least squares: said, not raised.
+    failed = fit.fit_phi_of_I(df.assign(phi=df.phi + 0.5))["linear"]
+    assert failed["status"].startswith("not fitted: least squares failed")
+    assert not fit._at_bound(-1e-10, -5.0, 0.0) and fit._at_bound(-1e-13, -5.0, 0.0)
+
+
+def test_confidence_band_with_one_degree_of_freedom_and_a_curved_model():
+    from scipy import stats
+    params = {"parameters": ["phi_0", "c_phi"], "phi_0": 0.8, "c_phi": 0.5, "n_points": 3,
+              "covariance": [[1e-4, 0.0], [0.0, 4e-5]]}
+    lo, hi = fit.confidence_band(rheologies.phi_linear, params, [0.5])
+    assert_allclose(hi - lo, 2 * stats.t.ppf(0.975, 1) * np.sqrt(1e-4 + 0.25 * 4e-5), rtol=1e-6)
+    # phi_tanh: the analytic Jacobian (1, -tanh(c2 sqrt I), -c1 sqrt I / cosh^2(c2 sqrt I)).
+    p = {"phi_0": 0.86, "c_1": 0.08, "c_2": 3.0}
+    C = np.diag([1e-6, 4e-6, 0.01])
+    params = {"parameters": list(p), **p, "n_points": 20, "covariance": C.tolist()}
+    I = np.array([1e-3, 0.1, 1.0])
+    s = np.sqrt(I)
+    J = np.column_stack([np.ones(3), -np.tanh(3.0 * s), -0.08 * s / np.cosh(3.0 * s) ** 2])
+    lo, hi = fit.confidence_band(rheologies.phi_tanh, params, I)
+    assert_allclose(hi - lo, 2 * stats.t.ppf(0.975, 17) * np.sqrt(np.einsum("ij,jk,ik->i", J, C, J)), rtol=1e-5)
