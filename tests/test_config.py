@@ -392,3 +392,20 @@ def test_messages_name_keys_patterns_and_types(raw_default_cfg):
     with pytest.raises(config.ConfigError) as err:
         config.validate({**copy.deepcopy(raw_default_cfg), "name": 1.5})
     assert "name = 1.5: 1.5 is not of type 'string'" in str(err.value) and "whole number" not in str(err.value)
+
+
+def test_whole_message_of_a_refused_config(raw_default_cfg):
+    cfg = copy.deepcopy(raw_default_cfg)
+    cfg["sweep"]["version"] = ["A", "B"]
+    cfg.setdefault("ocean", {})["drag_coefficient"] = 0
+    cfg["fsd"]["d_max_m"] = cfg["fsd"]["d_min_m"]
+    with pytest.raises(config.ConfigError) as err:
+        config.validate(cfg)
+    d = cfg["fsd"]["d_min_m"]
+    assert str(err.value).startswith(
+        f"invalid configuration:\n  fsd.d_max_m = {d} must be > fsd.d_min_m = {d}\n  ocean.drag_coefficient = 0 makes "
+        "version B a copy of version A (duplicate rows): give a drag coefficient above 0 or drop B from sweep.version")
+    with pytest.raises(config.ConfigError, match=r"^configuration must be a mapping of keys, got list \[1\]$"):
+        config.validate([1])
+    steps = {"shear": {"theta_start_deg": 5.0, "theta_stop_deg": 10.0, "theta_step_deg": 2.5}}
+    assert_allclose(config.theta_steps_deg(steps), [5.0, 7.5, 10.0])
