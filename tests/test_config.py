@@ -2,9 +2,10 @@
 
 import copy
 
+import numpy as np
 import pytest
-from numpy.testing import assert_allclose
 import yaml
+from numpy.testing import assert_allclose
 
 from floerheo import config, contact, preflight
 
@@ -409,3 +410,63 @@ def test_whole_message_of_a_refused_config(raw_default_cfg):
         config.validate([1])
     steps = {"shear": {"theta_start_deg": 5.0, "theta_stop_deg": 10.0, "theta_step_deg": 2.5}}
     assert_allclose(config.theta_steps_deg(steps), [5.0, 7.5, 10.0])
+
+
+def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
+    """Steps: 12 theta steps of ceil(spin-up / dt) + window / dt; preparation: ceil(compress / dt')
+    + relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; frames x floes x 200 B."""
+    cfg = config.validate(copy.deepcopy(raw_default_cfg))
+    s = _floe_set(n_floes=1000, r_min_m=1.0)
+    problems = []
+    run = preflight._run_problems(cfg, s, 6000.0, problems)
+    dt = contact.time_step_s(cfg, 1.0, 6000.0)
+    assert problems == [] and run.dt_s == dt
+    assert run.shear_steps == 12 * (np.ceil(100.0 / dt) + 300.0 / dt)
+    dt_p = contact.time_step_s(cfg, 1.0)
+    assert run.prepare_steps == np.ceil(100 / dt_p) + 50 * np.ceil(20.0 / dt_p)
+    assert run.output_bytes == 12 * 30 * 1000 * 200.0
+
+
+def test_refused_runs_say_why(raw_default_cfg):
+    cfg = copy.deepcopy(config.validate(copy.deepcopy(raw_default_cfg)))
+    cfg["shear"]["window_s"] = 1.0e9
+    cfg["preparation"]["compress_time_s"] = 1.0e9
+    cfg["output"]["frames_per_window"] = 1.0e6
+    cfg["ocean"]["drag_coefficient"] = 1.0e3
+    problems = []
+    preflight._run_problems(cfg, _floe_set(n_floes=1000, r_min_m=1.0), 6000.0, problems)
+    checks = [c for c, _ in problems]
+    assert checks == ["shear steps", "prepare steps", "output bytes", "drag"]
+    msg = dict(problems)
+    label = "floe set alpha = 1.4, beta = 20 m"
+    assert msg["shear steps"].startswith(f"shear run of {label}, p = 6000 Pa: ~")
+    assert "more than 1e+10 (years of compute; shear.spinup_s = 100 s + shear.window_s = 1e+09 s, 12 theta steps): " \
+           "shorten the spin-up and window or soften the contact (numerics.stiffness_number)" in msg["shear steps"]
+    assert msg["prepare steps"].startswith(f"preparation of {label}: up to ~")
+    assert msg["prepare steps"].endswith("(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more "
+                                         "than 1e+10: shorten them")
+    assert msg["output bytes"] == (f"shear run of {label}, p = 6000 Pa: ~{12 * 1e6 * 1000 * 200 / 1e9:.3g} GB of "
+                                   "floe and contact frames, more than 100 GB: lower output.frames_per_window")
+    assert msg["drag"].startswith(f"version B at {label}, p = 6000 Pa: the ocean drag relaxes a floe's velocity in ")
+    assert msg["drag"].endswith("(unstable): lower ocean.drag_coefficient, ocean.density_kg_m3 or ocean.velocity_m_s")
+    assert "under 10 time steps of" in msg["drag"]
+    # The frames, samples and log lines of a window: at least 10 steps apart.
+    out = preflight._output_problem("output.frames_per_window", 11, 100.0, "a window")
+    assert out == [("output.frames_per_window", "output.frames_per_window = 11 puts outputs less than 10 time steps "
+                    "apart in a window (100 steps): at most 10 (the deck would lengthen the window to fit and write "
+                    "a frame or sample every few steps)")]
+    assert preflight._output_problem("output.frames_per_window", 10, 100.0, "a window") == []
+
+
+def test_time_step_in_words(raw_default_cfg):
+    cfg = config.validate(copy.deepcopy(raw_default_cfg))
+    s = _floe_set(r_min_m=1.0)
+    dt = contact.time_step_s(cfg, 1.0, 6000.0)
+    words = preflight._time_step_words(cfg, s, 6000.0, dt)
+    m = float(contact.disc_mass_kg(1.0, cfg))
+    assert words == (f"dt = 0.02 t_c = {dt:.3g} s for floes of r = 1 m (mass {m:.3g} kg from floe.density_kg_m3, "
+                     f"floe.thickness_m) and k_n = {contact.normal_stiffness_N_m(cfg, 6000.0):.3g} N/m "
+                     "(numerics.stiffness_number x p h)")
+    cfg["numerics"]["stiffness_number"] = None
+    assert preflight._time_step_words(cfg, s, 6000.0, dt).endswith(
+        "(numerics.stiffness_scale x floe.youngs_modulus_Pa x h)")
