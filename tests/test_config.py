@@ -470,3 +470,33 @@ def test_time_step_in_words(raw_default_cfg):
     cfg["numerics"]["stiffness_number"] = None
     assert preflight._time_step_words(cfg, s, 6000.0, dt).endswith(
         "(numerics.stiffness_scale x floe.youngs_modulus_Pa x h)")
+
+
+def test_steps_of_a_lees_edwards_run_in_closed_form():
+    """Per target I: gamma_dot = I sqrt(p / rho) / d_a; ceil(spin-up strain / gamma_dot / dt)
+    + window strain / gamma_dot / dt steps; no floe frames."""
+    cfg = config.load(REPO / ".test" / "lees_edwards.yaml")
+    s = _floe_set(d_a_m=2.0)
+    le = cfg["lees_edwards"]
+    rates = [I * np.sqrt(6000.0 / cfg["floe"]["density_kg_m3"]) / 2.0 for I in le["inertial_numbers"]]
+    problems = []
+    total, frames, length = preflight._shear_steps(cfg, s, 6000.0, 1e-4, problems)
+    assert_allclose(total, sum(np.ceil(le["spinup_strain"] / g / 1e-4) + le["window_strain"] / g / 1e-4
+                               for g in rates))
+    assert frames == 0.0 and problems == []
+    assert length == "lees_edwards.spinup_strain = 1 + window_strain = 1 at each of lees_edwards.inertial_numbers"
+    # A time step so long that the shortest window holds under 10 steps per sample and log line.
+    preflight._shear_steps(cfg, s, 6000.0, 1.0, problems)
+    assert [c for c, _ in problems] == ["output.timeseries_per_window", "output.thermo_per_step"]
+    where = f"the shortest window (floe set alpha = 1.4, beta = 20 m, p = 6000 Pa, dt = "
+    assert all(where in m for _, m in problems)
+    assert "k_n = " in problems[0][1] and f"{contact.normal_stiffness_N_m(cfg, 6000.0):.3g} N/m" in problems[0][1]
+
+
+def test_log_lines_of_a_wall_run_at_least_10_steps_apart(raw_default_cfg):
+    cfg = copy.deepcopy(config.validate(copy.deepcopy(raw_default_cfg)))
+    cfg["output"]["thermo_per_step"] = 10**9
+    problems = []
+    preflight._shear_steps(cfg, _floe_set(r_min_m=1.0), 6000.0, 0.01, problems)
+    assert [c for c, _ in problems] == ["output.thermo_per_step"]
+    assert "in a theta step (floe set alpha = 1.4, beta = 20 m, p = 6000 Pa, dt = " in problems[0][1]
