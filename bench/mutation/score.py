@@ -131,7 +131,9 @@ def main(argv=None) -> int:
         readme = README.read_text()
         head, _, rest = readme.partition(MARK_BEGIN)
         _, _, tail = rest.partition(MARK_END)
-        README.write_text(f"{head}{MARK_BEGIN}\n{text}\n{MARK_END}{tail}")
+        listed = "".join(f"\n- `{n}`" for n in survivors) or "\n- none"
+        README.write_text(f"{head}{MARK_BEGIN}\n{text}\n\nSurvivors neither killed nor on the equivalent list "
+                          f"({len(survivors)}; `mutmut show NAME`):\n{listed}\n{MARK_END}{tail}")
     return 1 if args.check and survivors else 0
 
 
