@@ -2,8 +2,10 @@
 
 import copy
 
+import numpy as np
 import pytest
 import yaml
+from numpy.testing import assert_allclose
 
 from floerheo import config, contact, preflight
 
@@ -301,3 +303,202 @@ def test_config_files_handed_to_the_workflow_are_checked(tmp_path):
     with pytest.raises(config.ConfigError, match="must be a non-empty mapping"):
         config.check_configfiles([REPO / "config" / "config.yaml", tmp_path / "braces.yaml"])
     config.check_configfiles([REPO / "config" / "config.yaml"])
+
+
+# -- Helpers of the checks, in closed form --------------------------------------------------------
+
+def test_field_names_and_allowed_ranges_in_words():
+    assert config._field_name(("sweep", "alpha", 0)) == "sweep.alpha[0]"
+    assert config._field_name(()) == "<config>"
+    assert config._allowed({"enum": [1, "a"]}) == "one of 1, 'a'"
+    assert config._allowed({"minimum": 0, "exclusiveMaximum": 1}) == "[0, 1)"
+    assert config._allowed({"exclusiveMinimum": 0, "maximum": 2}) == "(0, 2]"
+    assert config._allowed({"exclusiveMinimum": 0}) == "(0, inf)"
+    assert config._allowed({"maximum": 5}) == "(-inf, 5]"
+    assert config._allowed({"type": "number"}) == "type number"
+    assert config._allowed({}) == "type any"
+
+
+def test_theta_steps_and_run_groups():
+    cfg = {"shear": {"theta_start_deg": 0.0, "theta_stop_deg": 10.0, "theta_step_deg": 2.5}}
+    assert_allclose(config.theta_steps_deg(cfg), [0.0, 2.5, 5.0, 7.5, 10.0])  # stop inclusive
+    cfg["shear"]["theta_stop_deg"] = 9.99
+    assert_allclose(config.theta_steps_deg(cfg), [0.0, 2.5, 5.0, 7.5])
+    g = config.RunGroup.from_wildcards("1.4", "20", "6000", "A")
+    assert g == config.RunGroup(1.4, 20.0, 6000.0, "A")
+    assert (g.path, g.floe_set) == ("alpha~1.4/beta~20/p~6000/version~A", "alpha~1.4/beta~20")
+    sweep = {"sweep": {"alpha": [1.4, 2], "beta_m": [20], "pressure_Pa": [6000, 2000], "version": ["A", "B"]}}
+    groups = config.run_groups(sweep)
+    assert [(x.alpha, x.pressure_Pa, x.version) for x in groups[:3]] == [(1.4, 6000.0, "A"), (1.4, 6000.0, "B"),
+                                                                        (1.4, 2000.0, "A")]
+    assert len(groups) == 8 and all(isinstance(x.alpha, float) for x in groups)
+
+
+def _floe_set(**kw):
+    base = dict(alpha=1.4, beta_m=20.0, n_floes=100, r_min_m=1.0, d_max_m=20.0, d_a_m=10.0, box_side_m=100.0,
+                layer_height_m=50.0, min_floes_across=5.0)
+    return preflight.FloeSet(**{**base, **kw})
+
+
+def test_floe_set_usability_in_words():
+    s = _floe_set()
+    assert s.label == "floe set alpha = 1.4, beta = 20 m" and s.floes_across_layer == 5.0
+    assert s.unusable_reason == ""  # exactly the 5 floes across needed
+    assert _floe_set(min_floes_across=6.0).unusable_reason == (
+        "the sheared layer is 50 m high, 5 floes of d_a = 10 m (100 floes); at least 6 are needed "
+        "(reduce.min_floes_across)")
+    assert _floe_set(d_max_m=50.0).unusable_reason == (
+        "its largest floe (d_max = 50 m) spans the whole sheared layer (50 m)")
+
+
+def test_layer_height_and_boundary_floes():
+    wall = {"shear_mode": "wall", "shear": {"frozen_fraction": 0.2, "top_fraction": 0.1},
+            "fsd": {"total_area_m2": 1.0e5}}
+    assert_allclose(preflight._layer_height_m(wall, 100.0), 70.0)
+    assert preflight._layer_height_m({**wall, "shear_mode": "lees_edwards"}, 100.0) == 100.0
+    assert preflight._boundary_problems(wall, _floe_set(n_floes=50)) == []  # 5 floes in the top: enough
+    assert preflight._boundary_problems({**wall, "shear_mode": "lees_edwards"}, _floe_set(n_floes=10)) == []
+    assert preflight._boundary_problems(wall, _floe_set(n_floes=40)) == [
+        "floe set alpha = 1.4, beta = 20 m: 40 floes leave ~4.0 in the rigid top (shear.top_fraction = 0.1) and "
+        "~8.0 in the frozen bottom (shear.frozen_fraction = 0.2); each needs at least 5: raise fsd.total_area_m2 "
+        "to at least ~1.25e+05 m^2 (~50 floes)"]
+
+
+def test_cross_checks_on_their_edges(raw_default_cfg):
+    base = config.validate(copy.deepcopy(raw_default_cfg))
+
+    def problems(changes):
+        cfg = copy.deepcopy(base)
+        for (section, key), value in changes.items():
+            cfg[section][key] = value
+        return config._cross_checks(cfg)
+
+    assert problems({("shear", "theta_stop_deg"): base["shear"]["theta_start_deg"]}) == []  # one theta step
+    c0 = base["preparation"]["concentration_initial"]
+    assert problems({("preparation", "concentration_final"): c0}) == []  # no compression
+    assert problems({("shear", "frozen_fraction"): 0.4, ("shear", "top_fraction"): 0.4}) == [
+        "shear.frozen_fraction + shear.top_fraction must be < 0.8 so a sheared region remains"]  # 0.8 exactly
+    d_min = base["fsd"]["d_min_m"]
+    assert problems({("fsd", "d_max_m"): d_min}) == [f"fsd.d_max_m = {d_min} must be > fsd.d_min_m = {d_min}"]
+
+
+def test_messages_name_keys_patterns_and_types(raw_default_cfg):
+    cfg = copy.deepcopy(raw_default_cfg)
+    cfg["shear"]["theta_max"] = 1
+    cfg["shear"]["theta_min"] = 2
+    with pytest.raises(config.ConfigError) as err:
+        config.validate(cfg)
+    assert "shear: unknown key(s) theta_max, theta_min; allowed keys: frozen_fraction, " in str(err.value)
+    cfg = {**copy.deepcopy(raw_default_cfg), "name": "a b"}
+    with pytest.raises(config.ConfigError, match="name = 'a b': results go to results/<name>/: a plain folder name"):
+        config.validate(cfg)
+    with pytest.raises(config.ConfigError) as err:
+        config.validate({**copy.deepcopy(raw_default_cfg), "name": 1.5})
+    assert "name = 1.5: 1.5 is not of type 'string'" in str(err.value) and "whole number" not in str(err.value)
+
+
+def test_whole_message_of_a_refused_config(raw_default_cfg):
+    cfg = copy.deepcopy(raw_default_cfg)
+    cfg["sweep"]["version"] = ["A", "B"]
+    cfg.setdefault("ocean", {})["drag_coefficient"] = 0
+    cfg["fsd"]["d_max_m"] = cfg["fsd"]["d_min_m"]
+    with pytest.raises(config.ConfigError) as err:
+        config.validate(cfg)
+    d = cfg["fsd"]["d_min_m"]
+    assert str(err.value).startswith(
+        f"invalid configuration:\n  fsd.d_max_m = {d} must be > fsd.d_min_m = {d}\n  ocean.drag_coefficient = 0 makes "
+        "version B a copy of version A (duplicate rows): give a drag coefficient above 0 or drop B from sweep.version")
+    with pytest.raises(config.ConfigError, match=r"^configuration must be a mapping of keys, got list \[1\]$"):
+        config.validate([1])
+    steps = {"shear": {"theta_start_deg": 5.0, "theta_stop_deg": 10.0, "theta_step_deg": 2.5}}
+    assert_allclose(config.theta_steps_deg(steps), [5.0, 7.5, 10.0])
+
+
+def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
+    """Steps: 12 theta steps of ceil(spin-up / dt) + window / dt; preparation: ceil(compress / dt')
+    + relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; frames x floes x 200 B."""
+    cfg = config.validate(copy.deepcopy(raw_default_cfg))
+    s = _floe_set(n_floes=1000, r_min_m=1.0)
+    problems = []
+    run = preflight._run_problems(cfg, s, 6000.0, problems)
+    dt = contact.time_step_s(cfg, 1.0, 6000.0)
+    assert problems == [] and run.dt_s == dt
+    assert run.shear_steps == 12 * (np.ceil(100.0 / dt) + 300.0 / dt)
+    dt_p = contact.time_step_s(cfg, 1.0)
+    assert run.prepare_steps == np.ceil(100 / dt_p) + 50 * np.ceil(20.0 / dt_p)
+    assert run.output_bytes == 12 * 30 * 1000 * 200.0
+
+
+def test_refused_runs_say_why(raw_default_cfg):
+    cfg = copy.deepcopy(config.validate(copy.deepcopy(raw_default_cfg)))
+    cfg["shear"]["window_s"] = 1.0e9
+    cfg["preparation"]["compress_time_s"] = 1.0e9
+    cfg["output"]["frames_per_window"] = 1.0e6
+    cfg["ocean"]["drag_coefficient"] = 1.0e3
+    problems = []
+    preflight._run_problems(cfg, _floe_set(n_floes=1000, r_min_m=1.0), 6000.0, problems)
+    checks = [c for c, _ in problems]
+    assert checks == ["shear steps", "prepare steps", "output bytes", "drag"]
+    msg = dict(problems)
+    label = "floe set alpha = 1.4, beta = 20 m"
+    assert msg["shear steps"].startswith(f"shear run of {label}, p = 6000 Pa: ~")
+    assert "more than 1e+10 (years of compute; shear.spinup_s = 100 s + shear.window_s = 1e+09 s, 12 theta steps): " \
+           "shorten the spin-up and window or soften the contact (numerics.stiffness_number)" in msg["shear steps"]
+    assert msg["prepare steps"].startswith(f"preparation of {label}: up to ~")
+    assert msg["prepare steps"].endswith("(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more "
+                                         "than 1e+10: shorten them")
+    assert msg["output bytes"] == (f"shear run of {label}, p = 6000 Pa: ~{12 * 1e6 * 1000 * 200 / 1e9:.3g} GB of "
+                                   "floe and contact frames, more than 100 GB: lower output.frames_per_window")
+    assert msg["drag"].startswith(f"version B at {label}, p = 6000 Pa: the ocean drag relaxes a floe's velocity in ")
+    assert msg["drag"].endswith("(unstable): lower ocean.drag_coefficient, ocean.density_kg_m3 or ocean.velocity_m_s")
+    assert "under 10 time steps of" in msg["drag"]
+    # The frames, samples and log lines of a window: at least 10 steps apart.
+    out = preflight._output_problem("output.frames_per_window", 11, 100.0, "a window")
+    assert out == [("output.frames_per_window", "output.frames_per_window = 11 puts outputs less than 10 time steps "
+                    "apart in a window (100 steps): at most 10 (the deck would lengthen the window to fit and write "
+                    "a frame or sample every few steps)")]
+    assert preflight._output_problem("output.frames_per_window", 10, 100.0, "a window") == []
+
+
+def test_time_step_in_words(raw_default_cfg):
+    cfg = config.validate(copy.deepcopy(raw_default_cfg))
+    s = _floe_set(r_min_m=1.0)
+    dt = contact.time_step_s(cfg, 1.0, 6000.0)
+    words = preflight._time_step_words(cfg, s, 6000.0, dt)
+    m = float(contact.disc_mass_kg(1.0, cfg))
+    assert words == (f"dt = 0.02 t_c = {dt:.3g} s for floes of r = 1 m (mass {m:.3g} kg from floe.density_kg_m3, "
+                     f"floe.thickness_m) and k_n = {contact.normal_stiffness_N_m(cfg, 6000.0):.3g} N/m "
+                     "(numerics.stiffness_number x p h)")
+    cfg["numerics"]["stiffness_number"] = None
+    assert preflight._time_step_words(cfg, s, 6000.0, dt).endswith(
+        "(numerics.stiffness_scale x floe.youngs_modulus_Pa x h)")
+
+
+def test_steps_of_a_lees_edwards_run_in_closed_form():
+    """Per target I: gamma_dot = I sqrt(p / rho) / d_a; ceil(spin-up strain / gamma_dot / dt)
+    + window strain / gamma_dot / dt steps; no floe frames."""
+    cfg = config.load(REPO / ".test" / "lees_edwards.yaml")
+    s = _floe_set(d_a_m=2.0)
+    le = cfg["lees_edwards"]
+    rates = [I * np.sqrt(6000.0 / cfg["floe"]["density_kg_m3"]) / 2.0 for I in le["inertial_numbers"]]
+    problems = []
+    total, frames, length = preflight._shear_steps(cfg, s, 6000.0, 1e-4, problems)
+    assert_allclose(total, sum(np.ceil(le["spinup_strain"] / g / 1e-4) + le["window_strain"] / g / 1e-4
+                               for g in rates))
+    assert frames == 0.0 and problems == []
+    assert length == "lees_edwards.spinup_strain = 1 + window_strain = 1 at each of lees_edwards.inertial_numbers"
+    # A time step so long that the shortest window holds under 10 steps per sample and log line.
+    preflight._shear_steps(cfg, s, 6000.0, 1.0, problems)
+    assert [c for c, _ in problems] == ["output.timeseries_per_window", "output.thermo_per_step"]
+    where = f"the shortest window (floe set alpha = 1.4, beta = 20 m, p = 6000 Pa, dt = "
+    assert all(where in m for _, m in problems)
+    assert "k_n = " in problems[0][1] and f"{contact.normal_stiffness_N_m(cfg, 6000.0):.3g} N/m" in problems[0][1]
+
+
+def test_log_lines_of_a_wall_run_at_least_10_steps_apart(raw_default_cfg):
+    cfg = copy.deepcopy(config.validate(copy.deepcopy(raw_default_cfg)))
+    cfg["output"]["thermo_per_step"] = 10**9
+    problems = []
+    preflight._shear_steps(cfg, _floe_set(r_min_m=1.0), 6000.0, 0.01, problems)
+    assert [c for c, _ in problems] == ["output.thermo_per_step"]
+    assert "in a theta step (floe set alpha = 1.4, beta = 20 m, p = 6000 Pa, dt = " in problems[0][1]

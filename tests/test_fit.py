@@ -158,3 +158,103 @@ def test_I_0_outside_the_data_is_not_ok():
 def test_relative_error_threshold(relative_se, ok):
     problems = fit._problems(["a"], [2.0], [2.0 * relative_se], [-10.0], [10.0])
     assert (problems == []) == ok
+
+
+# -- What a fit's JSON says: models, selection, thresholds on their edges ----------------------
+
+def test_fit_records_name_the_models_and_the_selection():
+    df = _synthetic(np.random.default_rng(3))
+    df.loc[:4, "quasi_static"] = True
+    df.loc[5:9, "steady"] = False
+    mu = fit.fit_mu_of_I(df, include_quasi_static=True)
+    assert mu["model"] == "mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)"
+    assert mu["selection"] == {"n_rows": 60, "removed": {"not usable": 0, "not steady": 5, "I <= 0": 0,
+                                                         "no positive finite mu_se": 0},
+                               "unusable_reasons": {}, "include_unsteady": False, "include_quasi_static": True}
+    assert mu["relative_se_threshold"] == fit.MAX_RELATIVE_SE and mu["n_points"] == 55
+    phi = fit.fit_phi_of_I(df, include_unsteady=True)
+    assert phi["linear"]["model"] == "phi = phi_0 - c_phi I"
+    assert phi["tanh"]["model"] == "phi = phi_0 - c_1 tanh(c_2 I^(1/2))"
+    assert phi["selection"]["removed"] == {"not usable": 0, "quasi-static": 5, "I <= 0": 0,
+                                           "no positive finite phi_se": 0}
+    assert phi["selection"]["include_unsteady"] is True and phi["selection"]["include_quasi_static"] is False
+    assert {"phi_0", "c_phi", "phi_0_se", "c_phi_se"} <= set(phi["linear"])
+    assert {"phi_0", "c_1", "c_2", "c_1_se", "c_2_se"} <= set(phi["tanh"])
+    # Degrees of freedom: chi2 / (n - k).
+    assert_allclose(fit.fit_phi_of_I(df)["linear"]["n_points"], 50)
+
+
+def test_selection_edges_and_reasons():
+    df = _synthetic(np.random.default_rng(4), n=6)
+    df.loc[0, "inertial_number"] = 0.0                      # I <= 0
+    df.loc[1, ["usable", "unusable_reason"]] = [False, ""]  # no reason written
+    df.loc[2, ["usable", "unusable_reason"]] = [False, None]
+    kept, sel = fit.select_points(df)
+    assert sel["removed"]["I <= 0"] == 1 and len(kept) == 3
+    assert sel["unusable_reasons"] == {"no reason given": 2}
+    with pytest.raises(ValueError, match=r"^rheology table lacks the column\(s\) mu, mu_se that the fit selection "
+                                         r"needs \(written by the reduction\)$"):
+        fit.select_points(df.drop(columns=["mu", "mu_se"]))
+
+
+def test_parameter_problems_on_their_edges():
+    # A value within 1e-6 (relative) of a bound is at the bound; 1e-5 is not.
+    assert fit._at_bound(1.0 + 1e-7, 1.0, 5.0) and fit._at_bound(5.0 - 1e-7, 1.0, 5.0)
+    assert not fit._at_bound(1.0 + 1e-5, 1.0, 5.0) and not fit._at_bound(5.0 - 1e-5, 1.0, 5.0)
+    assert fit._at_bound(1e-13, 0.0, 5.0) and not fit._at_bound(1e-9, 0.0, 5.0)
+    # A standard error of exactly half the value is not below half of it.
+    assert fit._problems(["a"], [2.0], [1.0], [0.0], [10.0]) == [
+        "a = 2 +- 1: standard error not below 0.5 of the value"]
+    assert fit._problems(["a"], [2.0], [np.inf], [0.0], [10.0]) == ["a has no finite standard error"]
+    assert fit._problems(["a"], [10.0], [1.0], [0.0], [10.0]) == ["a = 10 at the bound of the search [0, 10]"]
+    res = fit._status({"status": "ok", "problems": ["x", "y"]})
+    assert res["status"] == "not constrained: x; y"
+
+
+def test_confidence_band_of_a_straight_line():
+    """phi = phi_0 - c I with covariance C: the band is t_{n-2} sqrt(J C J^T), J = (1, -I)."""
+    params = {"parameters": ["phi_0", "c_phi"], "phi_0": 0.8, "c_phi": 0.5, "n_points": 7,
+              "covariance": [[1e-4, -2e-5], [-2e-5, 4e-5]]}
+    I = np.array([0.0, 0.1, 1.0])
+    lo, hi = fit.confidence_band(rheologies.phi_linear, params, I)
+    var = 1e-4 - 2 * (-2e-5) * I + 4e-5 * I**2
+    from scipy import stats
+    half = stats.t.ppf(0.975, 5) * np.sqrt(var)
+    assert_allclose([lo, hi], [0.8 - 0.5 * I - half, 0.8 - 0.5 * I + half], rtol=1e-6)
+
+
+def test_fit_edges_failures_and_flags():
+    df = _synthetic(np.random.default_rng(5))
+    # chi2 per degree of freedom from the returned parameters.
+    lin = fit.fit_phi_of_I(df)["linear"]
+    resid = (df.phi - rheologies.phi_linear(df.inertial_number, lin["phi_0"], lin["c_phi"])) / df.phi_se
+    assert_allclose(lin["reduced_chi2"], np.sum(resid**2) / (60 - 2), rtol=1e-6)
+    # The include flags reach the selection of both fits.
+    df2 = df.assign(steady=np.arange(60) >= 5, quasi_static=np.arange(60) < 3)
+    assert fit.fit_mu_of_I(df2, include_unsteady=True)["n_points"] == 57
+    assert fit.fit_phi_of_I(df2, include_quasi_static=True)["selection"]["removed"]["not steady"] == 5
+    assert fit.fit_phi_of_I(df2, include_quasi_static=True)["linear"]["n_points"] == 55
+    # No usable row: nothing fitted, no I range.
+    none = fit.fit_mu_of_I(df.assign(usable=False))
+    assert none["n_points"] == 0 and none["I_range_used"] is None and none["status"].startswith("not fitted")
+    # A start outside the search bounds (phi above 1) fails the least squares: said, not raised.
+    failed = fit.fit_phi_of_I(df.assign(phi=df.phi + 0.5))["linear"]
+    assert failed["status"].startswith("not fitted: least squares failed")
+    assert not fit._at_bound(-1e-10, -5.0, 0.0) and fit._at_bound(-1e-13, -5.0, 0.0)
+
+
+def test_confidence_band_with_one_degree_of_freedom_and_a_curved_model():
+    from scipy import stats
+    params = {"parameters": ["phi_0", "c_phi"], "phi_0": 0.8, "c_phi": 0.5, "n_points": 3,
+              "covariance": [[1e-4, 0.0], [0.0, 4e-5]]}
+    lo, hi = fit.confidence_band(rheologies.phi_linear, params, [0.5])
+    assert_allclose(hi - lo, 2 * stats.t.ppf(0.975, 1) * np.sqrt(1e-4 + 0.25 * 4e-5), rtol=1e-6)
+    # phi_tanh: the analytic Jacobian (1, -tanh(c2 sqrt I), -c1 sqrt I / cosh^2(c2 sqrt I)).
+    p = {"phi_0": 0.86, "c_1": 0.08, "c_2": 3.0}
+    C = np.diag([1e-6, 4e-6, 0.01])
+    params = {"parameters": list(p), **p, "n_points": 20, "covariance": C.tolist()}
+    I = np.array([1e-3, 0.1, 1.0])
+    s = np.sqrt(I)
+    J = np.column_stack([np.ones(3), -np.tanh(3.0 * s), -0.08 * s / np.cosh(3.0 * s) ** 2])
+    lo, hi = fit.confidence_band(rheologies.phi_tanh, params, I)
+    assert_allclose(hi - lo, 2 * stats.t.ppf(0.975, 17) * np.sqrt(np.einsum("ij,jk,ik->i", J, C, J)), rtol=1e-5)
