@@ -109,7 +109,7 @@ def rules_cfg(**numerics):
     return {"floe": {"youngs_modulus_Pa": 1.0e9, "thickness_m": 0.5, "poisson_ratio": 0.3, "density_kg_m3": 920.0,
                      "friction": 0.7, "restitution": 0.5, "tangential_damping_ratio": 0.25},
             "numerics": {"stiffness_scale": 1.0e-3, "dt_safety": 0.02, "neighbor": "multi", "skin_d_min": 0.5,
-                         **numerics},
+                         "contact_pair": "granular", **numerics},
             "sweep": {"pressure_Pa": [6000.0, 2000.0]},
             "ocean": {"density_kg_m3": 1027.0, "drag_coefficient": 5.0e-3, "velocity_m_s": [0.3, 0.4]}}
 
@@ -148,7 +148,7 @@ def test_deck_variables():
     cfg = rules_cfg()
     assert contact.material_variables(cfg, 6000.0) == {
         "h": 0.5, "rho": 920.0, "E": 1.0e9, "nu": 0.3, "mu_g": 0.7, "e_n": 0.5, "x_gamma_t": 0.25,
-        "stiffness_scale": 1.0e-3, "dt_safety": 0.02, "dt_safety_max": contact.DT_SAFETY_MAX}
+        "stiffness_scale": 1.0e-3, "dt_safety": 0.02, "dt_safety_max": contact.DT_SAFETY_MAX, "contact_pair": "granular"}
     # Collections by factors of 2 from d_min = 2 m, the last just above d_max = 5 m.
     assert contact.collection_bounds_m(2.0, 5.0) == [4.0, 5.0 * 1.001]
     assert contact.collection_bounds_m(1.0, 9.0) == [2.0, 4.0, 8.0, 9.0 * 1.001]
