@@ -47,29 +47,30 @@ def test_healthy_demo_run_does_not_trip_and_states_the_guard(sheared_run, test_c
     # Checked every 2 binary contact times: 2 / dt_safety steps.
     assert float(contact_times) == 2.0 and int(n_guard) == int(np.ceil(2.0 / test_cfg["numerics"]["dt_safety"]))
     # Soft contact: the limit (in r_min) is the larger of the overlap of a head-on collision of the
-    # smallest floes at 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)), and that of a force chain of 60
+    # largest floes at 12 sqrt(p/rho), 12 sqrt(pi / (2 kappa)) r_max / r_min, and that of a force chain of 60
     # times the load p h 2 r_max of the largest floes, 120 r_max / (kappa r_min), above the 5 % floor.
     kappa = contact.stiffness_number(test_cfg, 6000.0)
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m
     ratio = radii.max() / radii.min()
-    impact, chain = 12 * np.sqrt(np.pi / (2 * kappa)), 120 * ratio / kappa
+    impact, chain = 12 * np.sqrt(np.pi / (2 * kappa)) * ratio, 120 * ratio / kappa
     assert_allclose(float(overlap_max), max(impact, chain, 0.05), rtol=1e-6)
 
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
 def test_too_large_time_step_stops_the_wall_run_within_a_few_contact_times(tmp_path, test_cfg, prepared_pack,
                                                                             stiffness):
-    # dt = 0.6 t_c (pre-flight limit lifted): velocity Verlet on the contact springs is unstable.
-    v = _wall_variables(test_cfg, prepared_pack, STIFFNESS[stiffness], dt_safety=0.6, dt_safety_max=10.0,
+    # dt = 0.7 t_c (pre-flight limit lifted): omega dt = 0.7 pi > 2 on the stiffest contact, beyond
+    # velocity Verlet's stability limit (dt < 2 / pi t_c = 0.64 t_c): the contact springs blow up.
+    v = _wall_variables(test_cfg, prepared_pack, STIFFNESS[stiffness], dt_safety=0.7, dt_safety_max=10.0,
                         theta_start=20.0, n_theta=1)
     _, step, code, n_guard = _stopped_by_guard("shear_wall.lmp", v, tmp_path, prepared_pack / "prepared.data",
                                                "timeseries.txt")
     assert code > 0
     # The pack starts at rest: the instability grows from the first contacts, and the guard halts it
-    # within 60 contact times of the start (step 0; dt = 0.6 t_c: 100 steps), long before a
+    # within 60 contact times of the start (step 0; dt = 0.7 t_c: 86 steps), long before a
     # physical flow could change (inertial time ~ 100 t_c).
     print(f"{stiffness}: halted on step {step} (checks every {n_guard} steps) with reason {code}")
-    assert step <= 60 / 0.6 and step % n_guard == 0
+    assert step <= 60 / 0.7 and step % n_guard == 0
 
 
 @pytest.mark.parametrize("stiffness", ["demo", "faithful"])
@@ -134,7 +135,7 @@ def test_too_large_time_step_stops_the_preparation(tmp_path, test_cfg, prepared_
     lammps_data.write_floes_data(tmp_path / "floes.data", floes.x_m, floes.y_m, floes.r_m,
                                          info["box_side_initial_m"], cfg["floe"]["density_kg_m3"])
     v = prepare.prepare_variables(cfg, floes.r_m, info["box_side_final_m"])
-    v.update(dt_safety=0.6, dt_safety_max=10.0, pressure=6000.0)
+    v.update(dt_safety=0.7, dt_safety_max=10.0, pressure=6000.0)
     _, step, code, n_guard = _stopped_by_guard("prepare.lmp", v, tmp_path, tmp_path / "floes.data", "prepared.data")
     print(f"{stiffness}: preparation halted on step {step} (checks every {n_guard} steps) with reason {code}")
     assert code > 0
