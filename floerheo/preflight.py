@@ -209,6 +209,16 @@ def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> 
         f"shear.spinup_s = {sh['spinup_s']:g} s + shear.window_s = {sh['window_s']:g} s, {n_theta} theta steps")
 
 
+def relaxation_chunks_max(cfg: dict) -> int:
+    """Most relaxation chunks inputs/prepare.lmp can run: up to relax_max_chunks per phase, a
+    phase with the compression friction and, where it differs from floe.friction, one with the
+    floes' own; each phase may go on with up to relax_max_chunks height steps (relax_height)."""
+    prep = cfg["preparation"]
+    friction_phases = 1 if prep["compression_friction"] == cfg["floe"]["friction"] else 2
+    per_phase = prep["relax_max_chunks"] * (2 if prep["relax_height"] else 1)
+    return friction_phases * per_phase
+
+
 def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
     """Cost of the run at ``p``; its problems are appended to ``problems`` as (check, message)."""
     dt = contact.time_step_s(cfg, s.r_min_m, p)
@@ -216,7 +226,7 @@ def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
     prep = cfg["preparation"]
     dt_prepare = contact.time_step_s(cfg, s.r_min_m)  # prepared at the sweep's smallest pressure
     prepare_steps = (np.ceil(prep["compress_time_s"] / dt_prepare)
-                     + prep["relax_max_chunks"] * np.ceil(prep["relax_chunk_s"] / dt_prepare))
+                     + relaxation_chunks_max(cfg) * np.ceil(prep["relax_chunk_s"] / dt_prepare))
     where = f"{s.label}, p = {p:g} Pa"
     if shear_steps > MAX_STEPS_PER_RUN:
         problems.append(("shear steps", f"shear run of {where}: ~{shear_steps:.3g} time steps of "
@@ -226,7 +236,7 @@ def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
     if prepare_steps > MAX_STEPS_PER_RUN:
         problems.append(("prepare steps", f"preparation of {s.label}: up to ~{prepare_steps:.3g} time steps of "
                         f"{_time_step_words(cfg, s, min(cfg['sweep']['pressure_Pa']), dt_prepare)} "
-                        f"(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more than "
+                        f"(preparation.compress_time_s + {relaxation_chunks_max(cfg)} relaxation chunks of relax_chunk_s), more than "
                         f"{MAX_STEPS_PER_RUN:g}: shorten them"))
     output_bytes = frames * s.n_floes * BYTES_PER_FLOE_FRAME
     if output_bytes > MAX_OUTPUT_BYTES_PER_RUN:

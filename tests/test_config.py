@@ -418,7 +418,7 @@ def test_whole_message_of_a_refused_config(raw_default_cfg):
 
 def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
     """Steps: 12 theta steps of ceil(spin-up / dt) + window / dt; preparation: ceil(compress / dt')
-    + relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; frames x floes x 200 B."""
+    + 2 relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; frames x floes x 200 B."""
     cfg = config.validate(copy.deepcopy(raw_default_cfg))
     s = _floe_set(n_floes=1000, r_min_m=1.0)
     problems = []
@@ -427,7 +427,8 @@ def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
     assert problems == [] and run.dt_s == dt
     assert run.shear_steps == 12 * (np.ceil(100.0 / dt) + 300.0 / dt)
     dt_p = contact.time_step_s(cfg, 1.0)
-    assert run.prepare_steps == np.ceil(100 / dt_p) + 50 * np.ceil(20.0 / dt_p)
+    # two relaxation phases of up to 50 chunks: frictionless (compression_friction 0), then floe.friction
+    assert run.prepare_steps == np.ceil(100 / dt_p) + 2 * 50 * np.ceil(20.0 / dt_p)
     assert run.output_bytes == 12 * 30 * 1000 * 200.0
 
 
@@ -447,7 +448,7 @@ def test_refused_runs_say_why(raw_default_cfg):
     assert "more than 1e+10 (years of compute; shear.spinup_s = 100 s + shear.window_s = 1e+09 s, 12 theta steps): " \
            "shorten the spin-up and window or soften the contact (numerics.stiffness_number)" in msg["shear steps"]
     assert msg["prepare steps"].startswith(f"preparation of {label}: up to ~")
-    assert msg["prepare steps"].endswith("(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more "
+    assert msg["prepare steps"].endswith("(preparation.compress_time_s + 100 relaxation chunks of relax_chunk_s), more "
                                          "than 1e+10: shorten them")
     assert msg["output bytes"] == (f"shear run of {label}, p = 6000 Pa: ~{12 * 1e6 * 1000 * 200 / 1e9:.3g} GB of "
                                    "floe and contact frames, more than 100 GB: lower output.frames_per_window")

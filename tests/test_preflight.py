@@ -212,3 +212,24 @@ def test_profile_bins_no_thinner_than_the_smallest_floe_in_the_wall_cell(wall_cf
                    f"smallest floe: at most {int(thinnest)}")
     le = _with({**wall_cfg, "shear_mode": "lees_edwards"}, reduce={"profile_bins": int(thinnest) + 1})
     assert not any("profile_bins" in p for p in preflight.assess(le).problems)
+
+
+@pytest.mark.parametrize("compression_friction,relax_height,phases", [
+    (0.0, False, 2),   # frictionless, then floe.friction
+    (0.0, True, 4),    # each of those may go on with as many height steps
+    (0.7, False, 1),   # compressed with the floes' friction: one phase
+    (0.7, True, 2),
+])
+def test_preparation_counts_every_relaxation_phase_of_the_deck(wall_cfg, compression_friction, relax_height, phases):
+    """inputs/prepare.lmp relaxes with the compression friction, then (if it differs) with
+    floe.friction, each phase up to relax_max_chunks chunks plus, with relax_height, as many
+    height steps: the pre-flight step count is the most it can run."""
+    cfg = _with(wall_cfg, floe={"friction": 0.7},
+                preparation={"compression_friction": compression_friction, "relax_height": relax_height})
+    assert preflight.relaxation_chunks_max(cfg) == phases * cfg["preparation"]["relax_max_chunks"]
+    s = preflight.assess(wall_cfg).floe_sets[0]
+    run = preflight._run_problems(cfg, s, 6000.0, [])
+    dt_p = contact.time_step_s(cfg, s.r_min_m)
+    prep = cfg["preparation"]
+    assert run.prepare_steps == (np.ceil(prep["compress_time_s"] / dt_p)
+                                 + phases * prep["relax_max_chunks"] * np.ceil(prep["relax_chunk_s"] / dt_p))
