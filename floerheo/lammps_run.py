@@ -92,10 +92,12 @@ def command(deck: str | Path, variables: dict, mpi_tasks: int = 1, mpi: str = "m
 
 
 # LAMMPS errors that have a known cause in floe runs, and what to do about them.
+GUARD_HALT = "Fix halt condition for fix-id guard"
 _HINTS = {
-    "Fix halt condition for fix-id guard": (
+    GUARD_HALT: (
         "the run went unstable (blow-up guard of the deck, inputs/include/guard.lmp; the halt value says "
-        "why: 1 a contact overlap beyond the limit the deck printed, in radii of the smallest floe; 2 the "
+        "why: 1 a contact's overlap r_i + r_j - |x_i - x_j| beyond its limit, max(5 % of its smaller floe's "
+        "radius, s times its larger floe's radius; the guard line below), compute floe/overlap; 2 the "
         "kinetic energy grew more than 10-fold within 2 contact times (on step 0: it starts above 10x the "
         "guard's floor); 4 NaN; sums: several): lower "
         "numerics.dt_safety, check the contact stiffness, or a floe placed or moving far out of line"),
@@ -108,6 +110,9 @@ def _diagnosis(log_text: str, stderr: str) -> str:
     err = [ln for ln in log_text.splitlines() if re.match(r"^(ERROR|floerheo: ERROR)", ln)]
     err += [ln for ln in stderr.splitlines() if "ERROR" in ln]
     hints = [f"diagnosis: {hint}" for key, hint in _HINTS.items() if any(key in ln for ln in err)]
+    if any(GUARD_HALT in ln for ln in err):  # the limits this deck's guard applied, as it printed them
+        hints += [ln.replace("floerheo: ", "guard: ", 1) for ln in log_text.splitlines()
+                  if ln.startswith("floerheo: blow-up guard every")][:1]
     tail = "\n".join(log_text.splitlines()[-15:])
     return ("\n".join(list(dict.fromkeys(err)) + hints) or "(no ERROR line; see the log tail)") + \
         "\n--- log tail ---\n" + tail
