@@ -205,6 +205,24 @@ def test_healthy_wall_run_does_not_trip(tmp_path, test_cfg, prepared_pack, stiff
     assert trace[-1, EVALUATIONS] <= 2 * len(trace) + _thermo_lines(log_text) + 1
 
 
+def test_the_guard_does_not_change_the_trajectory(tmp_path, test_cfg, prepared_pack):
+    # compute floe/overlap reads positions only (the former compute pair/local re-evaluated each
+    # contact and moved a trajectory at round-off level): a flowing cell checked every 2 t_c and
+    # one checked never write the same time series, digit for digit.
+    t_c = contact.time_step_s(test_cfg, pd.read_csv(prepared_pack / "floes.csv").r_m.min()) / \
+        test_cfg["numerics"]["dt_safety"]
+    series = {}
+    for contact_times in (2.0, 1e6):
+        v = _wall_variables(test_cfg, prepared_pack, STIFFNESS["demo"], theta_start=30.0, n_theta=1,
+                            spinup_time=50 * t_c, window_time=50 * t_c, guard_contact_times=contact_times)
+        out = tmp_path / f"every_{contact_times:g}"
+        run_deck(INPUTS_DIR / "shear_wall.lmp", {**v, "data_in": "prepared.data"},
+                 {"timeseries.txt": out / "timeseries.txt"}, out / "log.lammps",
+                 inputs={"prepared.data": prepared_pack / "prepared.data"})
+        series[contact_times] = (out / "timeseries.txt").read_text()
+    assert len(series[2.0].splitlines()) > 10 and series[2.0] == series[1e6]
+
+
 def test_rapid_rate_controlled_flow_of_the_widest_demo_floe_set_does_not_trip(tmp_path, raw_default_cfg):
     # The demo's widest floe set (alpha 1.2, beta 30 m: r 3-52 m) at its soft contact (stiffness number
     # 800), sheared at I = 0.4, 1 and 2 (the demo's fastest rates): large-floe contacts overlap by
