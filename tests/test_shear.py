@@ -120,12 +120,18 @@ def _one_step(directory, cfg, pack, version, theta_deg, spinup_s, window_s):
 
 def test_steady_flag_on_an_accelerating_and_a_creeping_cell(tmp_path, test_cfg, prepared_pack):
     """At 45 deg (far above the pack's friction) the top accelerates through the window and
-    the layer carries only part of p tan(theta) (measured 0.46); at 10 deg after a 100 s
-    spin-up the cell creeps steadily with the balance held (measured 0.96)."""
+    the layer carries only part of p tan(theta) (measured 0.46); at 5 deg after a 100 s
+    spin-up the cell creeps steadily with the balance held over a 200 s window.
+
+    5 deg, not 10: at 10 deg this pack sits near its yield point, where one trajectory creeps
+    (var(V_top) / mean^2 = 185) and a trajectory differing at round-off flows (0.16, with
+    floe2d). At 5 deg, over 6 trajectories (granular and floe2d, spin-up 80-120 s), measured
+    var(V_top) / mean^2 = 41-21 000 (the flag's threshold is 1) and a momentum balance of
+    0.92-0.98, all steady."""
     (tmp_path / "fast").mkdir()
     (tmp_path / "creep").mkdir()
     fast, profile = _one_step(tmp_path / "fast", test_cfg, prepared_pack, "A", 45.0, 20, 40)
-    creep, _ = _one_step(tmp_path / "creep", test_cfg, prepared_pack, "A", 10.0, 100, 100)
+    creep, _ = _one_step(tmp_path / "creep", test_cfg, prepared_pack, "A", 5.0, 100, 200)
     assert not fast.steady[0] and not fast.quasi_static[0] and fast.momentum_balance[0] < 0.7
     assert creep.steady[0] and creep.quasi_static[0]
     assert abs(creep.momentum_balance[0] - 1) < test_cfg["reduce"]["momentum_balance_tolerance"]
