@@ -6,6 +6,7 @@ import json
 import subprocess
 
 import numpy as np
+import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
@@ -266,3 +267,30 @@ def test_lees_edwards_mode_equals_granular_until_chaos(tmp_path):
 def _raw(cfg: dict) -> dict:
     """A validated config as raw input again (validate refuses nothing it filled in)."""
     return json.loads(json.dumps(cfg))
+
+
+@pytest.mark.parametrize("pair", ["floe2d", "granular"])
+def test_shear_cell_stays_in_plane_without_enforce2d(tmp_path, test_cfg, prepared_pack, pair):
+    """The shear deck drops fix enforce2d with floe2d (its forces have no z component and its
+    torques no in-plane one, nor has any other force of the cell: forcing, rigid top, drag):
+    z, v_z, f_z, omega_x, omega_y and the in-plane torques stay exactly 0 through a version-B
+    shear run (drag on) and 2000 steps more, written every 100. granular keeps the fix."""
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": pair}})
+    radii = pd.read_csv(prepared_pack / "floes.csv").r_m
+    variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, "B"), radii)
+    variables.update(theta_start=20.0, n_theta=1, spinup_time=10.0, window_time=20.0, dump_contacts=0)
+    run = lammps_run.run_deck(DECKS / "shear_in_plane.lmp", {**variables, "data_in": "prepared.data"},
+                              {name: tmp_path / name for name in ("plane.dump", "frames_0.dump")},
+                              tmp_path / "log.lammps", inputs={"prepared.data": prepared_pack / "prepared.data"})
+    fixes = [line.split()[3] for line in run.log_text.splitlines() if line.startswith("fix ")]
+    assert ("enforce2d" in fixes) == (pair == "granular") and "floe/drag" in fixes
+    after = read_custom_dump(tmp_path / "plane.dump")
+    assert len(after) >= 20  # every 100 steps of the 2000
+    for name in ("z", "vz", "fz", "omegax", "omegay", "tqx", "tqy"):
+        assert np.all(column(after, name)[1] == 0.0), name
+    during = read_custom_dump(tmp_path / "frames_0.dump")
+    for name in ("z", "vz"):
+        assert np.all(column(during, name)[1] == 0.0), name
+    # The layer flows and spins: these zeros are not those of a pack at rest [m/s, rad/s].
+    assert np.abs(column(during, "vx")[1][-1]).max() > 1e-3
+    assert np.abs(column(during, "omegaz")[1][-1]).max() > 1e-4
