@@ -25,8 +25,11 @@ def _window_means(run_dir):
 @pytest.fixture(scope="module")
 def le_run(tmp_path_factory):
     raw = yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text())
-    # Targets a factor 6 apart, so that mu's rise with I stands out of the noise of 1-strain windows.
-    raw["lees_edwards"]["inertial_numbers"] = [0.05, 0.3]
+    # Targets a factor 6 apart and windows of strain 3, so that mu's rise with I stands out of the
+    # noise: with 1-strain windows it stood at 3.4 standard errors on one trajectory (granular)
+    # and 1.3 on another (floe2d: rise 0.10 +- 0.08); with 3-strain windows 6.8 (floe2d) and 7.9
+    # (granular).
+    raw["lees_edwards"].update(inertial_numbers=[0.05, 0.3], window_strain=3.0)
     cfg = config.validate(raw)
     d = tmp_path_factory.mktemp("lees_edwards")
     prepare.write_floe_set(cfg, 1.5, 10.0, d / "floes.csv", d / "fsd.json")
@@ -48,7 +51,7 @@ def test_measured_velocity_gradient_and_inertial_number_hit_the_targets(le_run):
         # The floes' own mean velocity gradient, against gamma_dot = I sqrt(p / rho) / d worked out here.
         slope = np.polyfit(prof.x2_over_H * row.L_x2_m, prof.u1_m_s, 1)[0]
         target = row.inertial_number_target * np.sqrt(6000.0 / rho) / cell["d_inertial_m"]
-        # Within 15 % (windows of strain 1: the profile's noise; test_no_shear_band_at_the_periodic_boundary
+        # Within 15 % (windows of strain 3: the profile's noise; test_no_shear_band_at_the_periodic_boundary
         # measures the fast end on a longer window).
         assert_allclose(slope, target, rtol=0.15)
         # I from that gradient and the measured contact pressure: within 15 % of the target.
@@ -91,7 +94,7 @@ def test_sigma22_holds_the_target_pressure(le_run):
     _, d, steps, _ = le_run
     # Every-step window means: the feedback holds the time mean of sigma_22 as its own equation says,
     # <p_yy>/p - 1 = tau_p ln(L_end / L_start) / window (to 1 %: the edges of its p_yy average), which
-    # is within a few per cent of the target where the height settles within a window of strain 1.
+    # is within a few per cent of the target where the height settles within a window (strain 3 here).
     held = _window_means(d / "run")["P_yy_Nm"] / 0.5 / 6000.0
     cell = json.loads((d / "run" / "cell.json").read_text())
     ts = pd.DataFrame(np.loadtxt(d / "run" / "timeseries.txt")[:, [1, 2, 3, 7]], columns=["t", "k", "phase", "L"])
@@ -102,7 +105,8 @@ def test_sigma22_holds_the_target_pressure(le_run):
     print(f"-sigma_22 / p over every step of each window: {held}; the loop's equation: {1 + np.array(loop)}")
     assert_allclose(held - 1, loop, atol=0.01)
     # The target itself to 5 %: the second rate's 1-strain window measured 0.991, 1.028 and 1.049 in
-    # three runs parted only by round-off (none, a restart written, or a `run 0`, between the rates).
+    # three runs parted only by round-off (none, a restart written, or a `run 0`, between the rates);
+    # its 3-strain window 1.000 (floe2d).
     assert_allclose(held, 1.0, atol=0.05)
     # The sampled time series agree within their noise (5 %).
     assert_allclose(-steps.sigma_c_22_Pa, 6000.0, rtol=0.05)

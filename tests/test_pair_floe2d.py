@@ -208,26 +208,31 @@ SE_COLUMN = {"mu": "mu_se", "p_c_Pa": "p_c_se", "gamma_dot_per_s": "gamma_dot_se
 
 
 def test_shear_cell_matches_granular_within_statistical_error(sheared_run, prepared_pack, test_cfg, tmp_path):
-    """The test config's shear run with floe2d: its time series equals granular's until the
-    flow's chaos amplifies round-off (~5000 steps here), and its reduced mu, p^c, shear rate and
-    phi lie within 3 combined standard errors of the two runs (at least the trajectory spread above)."""
-    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
+    """The test config's shear run (floe2d, the default) against the same run with granular:
+    their time series are equal until the flow's chaos amplifies round-off (~3000 steps here),
+    and the reduced mu, p^c, shear rate and phi lie within 3 combined standard errors of the two
+    runs (at least the trajectory spread above)."""
+    assert test_cfg["numerics"]["contact_pair"] == "floe2d"
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "granular"}})
     group = config.RunGroup(1.5, 10.0, 6000.0, "A")
     shear.run_shear(cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", tmp_path,
                     tmp_path / "log.lammps")
-    assert "pair_style  floe2d" in (tmp_path / "log.lammps").read_text()
-    ref_ts, new_ts = (np.loadtxt(d / "timeseries.txt") for d in (sheared_run, tmp_path))
+    assert "pair_style  granular" in (tmp_path / "log.lammps").read_text()
+    ref_ts, new_ts = (np.loadtxt(d / "timeseries.txt") for d in (tmp_path, sheared_run))
     assert ref_ts.shape == new_ts.shape
-    early = ref_ts[:, 0] < 4000  # steps
-    assert early.sum() >= 10
-    scale = np.abs(ref_ts[early]).max(axis=0)  # per column
+    early = ref_ts[:, 0] < 3000  # steps
+    assert early.sum() >= 8
+    scale = np.abs(ref_ts[early]).max(axis=0)  # per column, the stress components' against
+    scale[-3:] = scale[-3:].max()  # the tensor's largest (S_xy alone is near 0 at theta = 0)
     # The blow-up guard re-evaluates every contact through compute pair/local every 2 contact
     # times, which nudges granular's trajectory at round-off (its single() touches the contact
-    # state; floe2d's does not): the series agree to 1e-5 before chaos amplifies that.
+    # state; floe2d's does not): the series agree to 1e-5 before chaos amplifies that. Measured
+    # on this pack: identical to the last digit for 1500 steps, then at most 2e-6 by step 3000,
+    # growing ~2.5x every 370 steps.
     assert np.all(np.abs(new_ts[early] - ref_ts[early]) <= 1e-5 * scale)
     info = json.loads((prepared_pack / "fsd.json").read_text())
-    ref, _ = reduce.reduce_run(sheared_run, info, test_cfg)
-    new, _ = reduce.reduce_run(tmp_path, info, cfg)
+    ref, _ = reduce.reduce_run(tmp_path, info, cfg)
+    new, _ = reduce.reduce_run(sheared_run, info, test_cfg)
     # Within 3 combined standard errors of the two runs' own estimates (the autocorrelation-time
     # errors the replica study confirms, bench/replicas), and never tighter than the trajectory
     # spread measured above.

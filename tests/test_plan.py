@@ -29,7 +29,9 @@ def test_core_hours_wall_time_and_disk_in_closed_form():
         run = runs[0]
         assert g.n_floes == run.floe_set.n_floes and g.shear_steps == run.shear_steps
         assert run.floe_set.n_floes < 536
-        ns = 93.3  # the smallest measured pack's cost, below it
+        # the smallest measured pack's cost (below it), with floe2d (the default pair style)
+        assert cfg["numerics"]["contact_pair"] == "floe2d"
+        ns = 93.3 / plan.FLOE2D_SPEEDUP
         assert_allclose(g.core_hours, run.shear_steps * run.floe_set.n_floes * ns * 1e-9 / 3600, rtol=1e-12)
         assert_allclose(g.wall_hours, g.core_hours / 2, rtol=1e-12)  # two ranks
         assert g.frames_bytes == run.output_bytes and g.submissions == 1
