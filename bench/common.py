@@ -62,18 +62,19 @@ LEAN_OUTPUTS = ["timeseries.txt", "cell.json"]
 
 
 def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra: dict | None = None,
-                mpi_tasks: int = 1, publish: list[str] | None = None) -> dict:
+                mpi_tasks: int = 1, publish: list[str] | None = None, deck: Path | None = None) -> dict:
     """Run the shear deck once; return its log, wall time, cell.json and the run's folder read
     through the results API (``"run"``: floerheo.results.Run, its time series with p^c, tau^c [Pa]
     and windows). ``publish``: the
     outputs to keep (default: all the config asks for; a run whose ``extra`` changes the
-    theta steps or dumps should name its own, e.g. LEAN_OUTPUTS)."""
+    theta steps or dumps should name its own, e.g. LEAN_OUTPUTS); ``deck``: a variant of
+    inputs/shear_wall.lmp to run instead (its includes read from inputs/)."""
     out.mkdir(parents=True, exist_ok=True)
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = {**shear.shear_variables(cfg, group, radii), **(extra or {}), "data_in": "prepared.data"}
     t0 = time.perf_counter()
     names = shear.output_names(cfg) if publish is None else publish
-    run = run_deck(INPUTS_DIR / "shear_wall.lmp", variables, {n: out / n for n in names},
+    run = run_deck(deck or INPUTS_DIR / "shear_wall.lmp", variables, {n: out / n for n in names},
                    out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
     wall_s = time.perf_counter() - t0
     folder = results.Run.from_dir(out, cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"])

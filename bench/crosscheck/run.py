@@ -29,6 +29,8 @@ from common import LEAN_OUTPUTS, make_cfg, prepared, timed_shear, write_markdown
 from floerheo import blocking, config, contact, reduce  # noqa: E402
 from floerheo.lammps_run import REPO_ROOT  # noqa: E402
 
+LIGGGHTS_DECK = REPO_ROOT / "inputs" / "liggghts" / "shear_wall.liggghts"
+
 WORK = HERE / "work"
 BEFORE = HERE / "before"
 ALPHA, BETA, PRESSURE = 1.8, 20.0, 6000.0
@@ -89,7 +91,7 @@ def run_lammps(cfg, pack, theta, gamma_n, out):
     return stats, cell
 
 
-def run_liggghts(cfg, pack, theta, gamma_n, cell, out):
+def run_liggghts(cfg, pack, theta, gamma_n, cell, out, deck: Path = LIGGGHTS_DECK):
     out.mkdir(parents=True, exist_ok=True)
     liggghts_data(pack / "prepared.data", out / "pack.data", cfg["floe"]["density_kg_m3"] * cfg["floe"]["thickness_m"])
     r_min = pd.read_csv(pack / "floes.csv").r_m.min()
@@ -99,8 +101,7 @@ def run_liggghts(cfg, pack, theta, gamma_n, cell, out):
                  "h": cfg["floe"]["thickness_m"], "theta": theta, "n_spinup": cell["n_spinup"],
                  "n_window": cell["n_window"], "n_ts": cell["n_timeseries"], "frozen_fraction": 0.1,
                  "top_fraction": 0.1, "skin": r_min}
-    cmd = ["stdbuf", "-o0", "liggghts", "-in", str(REPO_ROOT / "inputs" / "liggghts" / "shear_wall.liggghts"),
-           "-log", "log.liggghts"]
+    cmd = ["stdbuf", "-o0", "liggghts", "-in", str(deck), "-log", "log.liggghts"]
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
     proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True)

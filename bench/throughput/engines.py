@@ -1,15 +1,19 @@
 """Contact pair styles and engines side by side on the same shear cell: pair_style granular
-(the reference), pair_style floe2d (the floerheo plugin) and LIGGGHTS 3.8, on the same prepared
-pack, law, time step and steps (theta = 24 deg, version A, spin-up + window of the default
-config). Writes engines.json here; run.py puts the table into README.md.
+(the reference), pair_style floe2d (the floerheo plugin, the default) and LIGGGHTS 3.8, on the
+same prepared pack, law, time step and steps (theta = 24 deg, version A, spin-up + window of the
+default config), each in the former cell (top force by equal-style variables, fix enforce2d) and
+in the lean cell the decks ship (the top force as numbers; no enforce2d with floe2d). Writes
+engines.json here; run.py puts the table into README.md.
 
     .venv/bin/python bench/throughput/engines.py      (make bench-engines; LIGGGHTS rows need
                                                         the Debian package liggghts)
 
 Cost per floe-step is the engine's `Loop time` (all timed loops of the run) per floe and step;
 cost per contact-step is the Pair time per contact and step, the contacts counted in the
-granular run's frames (touching pairs the pair style evaluates: intra-layer pairs of the frozen
-bottom and the rigid top are excluded from the lists).
+frames of a floe2d run (touching pairs the pair style evaluates: intra-layer pairs of the
+frozen bottom and the rigid top are excluded from the lists). Packs: the default config's
+largest set and the same FSD on 4x the area, prepared here; the published sets of ~9 000 and
+~30 000 floes where the preparation benchmark has prepared them (bench/preparation, read only).
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import platform
 import re
 import shutil
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -30,22 +35,80 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from common import LEAN_OUTPUTS, loop_times, make_cfg, prepared, timed_shear  # noqa: E402
-from crosscheck.run import run_liggghts  # noqa: E402
+from crosscheck.run import LIGGGHTS_DECK, run_liggghts  # noqa: E402
 
 from floerheo import config, contact, dumps  # noqa: E402
+from floerheo.lammps_run import INPUTS_DIR  # noqa: E402
 
 WORK = HERE / "work" / "engines"
 THETA = 24.0
 PRESSURE = 6000.0
 ALPHA, BETA = 1.8, 20.0
-# (label, total area [m^2]): the default config's largest set, and the same FSD on 4x the area
-PACKS = [("default box 400^2 m^2", 400.0**2), ("box 800^2 m^2", 800.0**2)]
 MATCHED = "matched (mass_velocity, no tangential damping)"
 DEFAULT_LAW = "default (coeff_restitution, x_gamma_t 0.5)"
-# A shorter spin-up + window than the default config's 100 s + 300 s: every variant is run
-# REPEATS times in turn on this shared machine.
-SPINUP_S, WINDOW_S = 20.0, 40.0
-REPEATS = 3
+
+
+@dataclass
+class Pack:
+    """A pack to time: prepared here (``area_m2`` of the default FSD) or copied from a
+    prepared set of the preparation benchmark (``source``, a folder with prepared.data,
+    floes.csv, fsd.json). Spin-up + window [s] and repeats are per pack: every variant runs
+    ``repeats`` times in turn on this shared machine, the fastest kept."""
+
+    label: str
+    area_m2: float | None = None
+    source: Path | None = None
+    alpha: float = ALPHA
+    beta: float = BETA
+    spinup_s: float = 20.0
+    window_s: float = 40.0
+    repeats: int = 3
+
+
+PREPARED_SETS = Path("/work/main/bench/preparation/work/frictionless_then_friction")
+# A shorter spin-up + window than the default config's 100 s + 300 s; the published sets have
+# floes 3x smaller (a 3x shorter time step), so fewer seconds give as many steps.
+PACKS = [
+    Pack("default box 400^2 m^2", area_m2=400.0**2),
+    Pack("box 800^2 m^2", area_m2=800.0**2),
+    Pack("published alpha 1.4, beta 20 m", source=PREPARED_SETS / "alpha~1.4" / "beta~20", alpha=1.4,
+         spinup_s=5.0, window_s=10.0, repeats=2),
+    Pack("published alpha 2.0, beta 20 m", source=PREPARED_SETS / "alpha~2" / "beta~20", alpha=2.0,
+         spinup_s=2.0, window_s=4.0, repeats=1),
+]
+# The former cell, as inputs/shear_wall.lmp and the LIGGGHTS deck ran before the lean cell:
+# (text of the shipped deck, what the former deck had there); each text occurs once.
+FORMER_FORCING = [
+    ("fix drive top addforce 0.0 0.0 0.0", "fix drive top addforce v_fx_floe v_fy_floe 0.0"),
+    ("  fix drive top addforce $(v_fx_floe:%.17g) $(v_fy_floe:%.17g) 0.0\n", ""),
+]
+FORMER_ENFORCE2D = [('if "${contact_pair} != floe2d" then "fix plane all enforce2d"', "fix plane all enforce2d")]
+FORMER_LAMMPS = FORMER_FORCING + FORMER_ENFORCE2D
+FORMER_LIGGGHTS = [("fix drive top addforce ${fx_floe} ${fy_floe} 0.0", "fix drive top addforce v_fx_floe v_fy_floe 0.0")]
+CELLS = {"former": "former (forcing by variables, enforce2d)",
+         "lean": "lean (forcing as numbers; floe2d without enforce2d)"}
+# (engine, pair style, law, cell) of every timed variant, in the order they run
+VARIANTS = [
+    ("LAMMPS", "granular", DEFAULT_LAW, "former"),  # the former default cell
+    ("LAMMPS", "floe2d", DEFAULT_LAW, "lean"),  # the default cell
+    ("LAMMPS", "granular", MATCHED, "lean"),
+    ("LAMMPS", "floe2d", MATCHED, "former"),
+    ("LAMMPS", "floe2d", MATCHED, "lean"),
+    ("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, "former"),
+    ("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, "lean"),
+]
+
+
+def variant_deck(deck: Path, edits: list[tuple[str, str]], path: Path) -> Path:
+    """``deck`` with each (text, replacement) of ``edits`` applied, written to ``path``."""
+    text = deck.read_text()
+    for old, new in edits:
+        if text.count(old) != 1:
+            raise SystemExit(f"{deck}: expected one {old!r}, found {text.count(old)}: update {__file__}")
+        text = text.replace(old, new)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
 
 
 def _timing_sections(log: str) -> dict:
@@ -79,7 +142,7 @@ def _contacts(frames_path: Path, L_x1_m: float) -> float:
     return float(np.mean(counts))
 
 
-def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts):
+def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts, cell="lean"):
     loops = [lt for lt in loop_times(log) if lt[1] > 0]
     seconds = mpi_tasks * sum(lt[0] for lt in loops)  # core-seconds
     steps = sum(lt[1] for lt in loops)
@@ -88,8 +151,8 @@ def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts):
     if "Modify" not in sections and "Other" in sections:
         sections["Modify"] = sections.pop("Other")  # LIGGGHTS 3.8 books its fixes under Other
     total = sum(sections.values()) or float("nan")
-    return {"pack": pack_label, "engine": engine, "pair": pair, "law": law, "mpi_tasks": mpi_tasks, "atoms": atoms,
-            "steps": steps, "seconds": seconds, "ns_per_floe_step": 1e9 * seconds / (steps * atoms),
+    return {"pack": pack_label, "engine": engine, "pair": pair, "law": law, "cell": cell, "mpi_tasks": mpi_tasks,
+            "atoms": atoms, "steps": steps, "seconds": seconds, "ns_per_floe_step": 1e9 * seconds / (steps * atoms),
             "contacts": contacts, "ns_per_contact_step": 1e9 * sections.get("Pair", np.nan) / (steps * contacts),
             "percent": {k: 100 * sections.get(k, np.nan) / total for k in ("Pair", "Neigh", "Comm", "Modify")}}
 
@@ -104,39 +167,60 @@ def _damping_rate(cfg, pack) -> float:
     return float(2 * omega0 * (-ln_e) / np.sqrt(np.pi**2 + ln_e**2))
 
 
-def run_pack(label: str, area_m2: float, with_liggghts: bool) -> list[dict]:
-    """Every variant on one pack, REPEATS times in turn (the machine is shared: the fastest
-    repeat of each is kept, the least disturbed)."""
-    sweep = {"alpha": [ALPHA], "beta_m": [BETA], "pressure_Pa": [PRESSURE], "version": ["A"]}
-    sections = {"sweep": sweep, "fsd": {"total_area_m2": area_m2}, "shear": {"spinup_s": SPINUP_S, "window_s": WINDOW_S}}
-    base = make_cfg(**sections)
-    work = pack_dir(label)
-    pack = prepared(base, ALPHA, BETA, work)
-    group = config.RunGroup(ALPHA, BETA, PRESSURE, "A")
-    gamma_n = _damping_rate(base, pack)
+def pack_folder(pack: Pack) -> Path | None:
+    """The prepared pack's folder: prepared here, or copied from the preparation benchmark's
+    (None while that one has not prepared it yet)."""
+    work = pack_dir(pack.label)
+    if pack.source is None:
+        sweep = {"alpha": [pack.alpha], "beta_m": [pack.beta], "pressure_Pa": [PRESSURE], "version": ["A"]}
+        return prepared(make_cfg(sweep=sweep, fsd={"total_area_m2": pack.area_m2}), pack.alpha, pack.beta, work)
+    if not (work / "prepared.data").exists():
+        if not (pack.source / "prepared.data").exists():
+            return None
+        work.mkdir(parents=True, exist_ok=True)
+        for name in ("floes.csv", "fsd.json", "prepared.data"):  # prepared.data last: the copy is complete
+            shutil.copy(pack.source / name, work / name)
+    return work
+
+
+def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
+    """Every variant on one pack, pack.repeats times in turn (the machine is shared: the
+    fastest repeat of each is kept, the least disturbed)."""
+    sweep = {"alpha": [pack.alpha], "beta_m": [pack.beta], "pressure_Pa": [PRESSURE], "version": ["A"]}
+    shear_s = {"spinup_s": pack.spinup_s, "window_s": pack.window_s}
+    base = make_cfg(sweep=sweep, shear=shear_s)
+    group = config.RunGroup(pack.alpha, pack.beta, PRESSURE, "A")
+    gamma_n = _damping_rate(base, folder)
     lean = {"theta_start": THETA, "n_theta": 1, "dump_contacts": 0, "timeseries_per_window": 10}
     laws = {DEFAULT_LAW: {}, MATCHED: {"damping": "mass_velocity", "e_n": gamma_n, "x_gamma_t": 0.0}}
-    # the contacts: frames of one granular run
+    work = pack_dir(pack.label)
+    decks = {("LAMMPS", "lean"): INPUTS_DIR / "shear_wall.lmp", ("LIGGGHTS 3.8", "lean"): LIGGGHTS_DECK,
+             ("LAMMPS", "former"): variant_deck(INPUTS_DIR / "shear_wall.lmp", FORMER_LAMMPS,
+                                                work / "former" / "shear_wall.lmp"),
+             ("LIGGGHTS 3.8", "former"): variant_deck(LIGGGHTS_DECK, FORMER_LIGGGHTS,
+                                                      work / "former" / "shear_wall.liggghts")}
+    # the contacts: frames of one floe2d run
     out = work / "contacts"
-    run = timed_shear(make_cfg(**sections), pack, out, group,
-                      extra={**lean, "dump_frames": 1, "frames_per_window": 4},
+    run = timed_shear(base, folder, out, group, extra={**lean, "dump_frames": 1, "frames_per_window": 4},
                       publish=LEAN_OUTPUTS + ["frames_0.dump"])
     cell = run["cell"]
     contacts = _contacts(out / "frames_0.dump", cell["L_x1_m"])
     best: dict[tuple, dict] = {}
-    for rep in range(REPEATS):
-        for law, law_vars in laws.items():
-            for pair in ("granular", "floe2d"):
-                cfg = make_cfg(**sections, numerics={"contact_pair": pair})
-                out = work / f"{pair}_{'matched' if law == MATCHED else 'default'}"
-                run = timed_shear(cfg, pack, out, group, extra={**lean, **law_vars, "dump_frames": 0},
-                                  publish=LEAN_OUTPUTS)
-                _keep(best, _row("LAMMPS", pair, law, label, run["log"], 1, contacts))
-        if with_liggghts:
-            out = work / "liggghts_matched"
-            run_liggghts(base, pack, THETA, gamma_n, cell, out)
-            _keep(best, _row("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, label,
-                             (out / "log.liggghts").read_text(), 1, contacts))
+    for _ in range(pack.repeats):
+        for engine, pair, law, which in VARIANTS:
+            out = work / f"{engine.split()[0]}_{pair.split()[0]}_{'matched' if law == MATCHED else 'default'}_{which}"
+            deck = decks[(engine, which)]
+            if engine == "LAMMPS":
+                cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": pair})
+                run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0},
+                                  publish=LEAN_OUTPUTS, deck=deck)
+                log = run["log"]
+            elif with_liggghts:
+                run_liggghts(base, folder, THETA, gamma_n, cell, out, deck=deck)
+                log = (out / "log.liggghts").read_text()
+            else:
+                continue
+            _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which))
     return list(best.values())
 
 
@@ -145,23 +229,33 @@ def pack_dir(label: str) -> Path:
 
 
 def _keep(best: dict, row: dict) -> None:
-    key = (row["engine"], row["pair"], row["law"])
+    key = (row["engine"], row["pair"], row["law"], row["cell"])
     row["repeats"] = best.get(key, {}).get("repeats", 0) + 1
     if key not in best or row["seconds"] < best[key]["seconds"]:
         best[key] = row
     else:
         best[key]["repeats"] = row["repeats"]
-    print(row["engine"], row["pair"], row["law"], f"{row['ns_per_floe_step']:.1f} ns/floe-step", flush=True)
+    print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['ns_per_floe_step']:.1f} ns/floe-step",
+          flush=True)
 
 
 def main():
     with_liggghts = shutil.which("liggghts") is not None
     if not with_liggghts:
         print("liggghts not found (apt-get install liggghts): LIGGGHTS rows left out", flush=True)
-    load_before = os.getloadavg()[1]
-    rows = [r for label, area in PACKS for r in run_pack(label, area, with_liggghts)]
+    load = [os.getloadavg()[1]]
+    rows, not_measured = [], []
+    for pack in PACKS:
+        folder = pack_folder(pack)
+        if folder is None:
+            not_measured.append(pack.label)
+            print(f"{pack.label}: not prepared yet ({pack.source / 'prepared.data'} missing): left out", flush=True)
+            continue
+        rows += run_pack(pack, folder, with_liggghts)
+        load.append(os.getloadavg()[1])
     result = {"machine": f"{platform.machine()}, {platform.node()}", "theta_deg": THETA, "rows": rows,
-              "load_average_5min": [load_before, os.getloadavg()[1]], "cores": os.cpu_count()}
+              "load_average_5min": load, "cores": os.cpu_count(), "not_measured": not_measured,
+              "cells": CELLS}
     (HERE / "engines.json").write_text(json.dumps(result, indent=2))
     import run as report  # noqa: E402 (bench/throughput/run.py writes README.md)
 

@@ -5,8 +5,8 @@ the table into README.md.
 
     .venv/bin/python bench/throughput/modify_costs.py     (after engines.py: it reuses its pack)
 
-The variants are measurements, not production decks: some drop a check the tests rely on
-(the guard, enforce2d) to show what it costs.
+The variants are measurements, not production decks: some put back what the lean cell cut
+(the forcing by variables, enforce2d) to show what it cost, one changes the physics (aveforce).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 import engines  # noqa: E402
-from common import LEAN_OUTPUTS, make_cfg, prepared  # noqa: E402
+from common import LEAN_OUTPUTS, make_cfg  # noqa: E402
 
 from floerheo import config, shear  # noqa: E402
 from floerheo.lammps_run import INPUTS_DIR, run_deck  # noqa: E402
@@ -33,43 +33,27 @@ REPEATS = 5  # runs are short (~2 s); the differences are a few tens of per cent
 # (name, what changes, [(text of the deck, replacement)]); each text must occur once.
 VARIANTS = [
     ("deck as shipped", "", []),
-    ("forcing as constants", "fix addforce takes the top force as numbers, fixed per theta step, instead of "
-     "equal-style variables evaluated every step",
-     [("fix drive top addforce v_fx_floe v_fy_floe 0.0", "fix drive top addforce $(v_fx_floe) $(v_fy_floe) 0.0")]),
-    ("no enforce2d", "fix enforce2d removed (z forces and in-plane torques are zero with this pair style)",
-     [("fix plane all enforce2d", "")]),
+    ("forcing by variables (former)", "fix addforce takes the top force as equal-style variables, evaluated every "
+     "step (stress/atom then tallied every step), instead of numbers set per theta step", engines.FORMER_FORCING),
+    ("enforce2d kept (former)", "fix enforce2d as with granular (it re-zeroes z forces and in-plane torques, "
+     "zero with this pair style)", engines.FORMER_ENFORCE2D),
     ("top body by aveforce", "fix rigid single replaced by fix aveforce on the top floes (equal masses only, "
      "no spin: not the same physics, an upper bound of what rigid costs)",
      [("fix top_body top rigid single force * on on off torque * off off off",
        "fix top_integrate top nve/sphere disc\nfix top_body top aveforce NULL NULL NULL")]),
-    ("no guard", "the blow-up guard (fix halt every sample) removed",
-     [("fix guard all halt ${n_ts} v_unstable > 0.5 error hard message yes", "")]),
 ]
 # Neighbour skin [d_min] instead of numerics.skin_d_min (0.5): fewer listed pairs, more rebuilds.
 SKINS = (0.25, 0.1)
 
 
-def variant_deck(edits: list[tuple[str, str]], path: Path) -> Path:
-    text = DECK.read_text()
-    for old, new in edits:
-        if text.count(old) != 1:
-            raise SystemExit(f"{DECK}: expected one '{old}', found {text.count(old)}: update {__file__}")
-        text = text.replace(old, new)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
-    return path
-
-
 def main():
-    label, area = engines.PACKS[0]
-    sections = {"sweep": {"alpha": [engines.ALPHA], "beta_m": [engines.BETA], "pressure_Pa": [engines.PRESSURE],
+    small = engines.PACKS[0]
+    label = small.label
+    cfg = make_cfg(sweep={"alpha": [small.alpha], "beta_m": [small.beta], "pressure_Pa": [engines.PRESSURE],
                           "version": ["A"]},
-                "fsd": {"total_area_m2": area}, "shear": {"spinup_s": engines.SPINUP_S, "window_s": engines.WINDOW_S},
-                "numerics": {"contact_pair": "floe2d"}}
-    cfg = make_cfg(**sections)
+                   shear={"spinup_s": small.spinup_s, "window_s": small.window_s}, numerics={"contact_pair": "floe2d"})
     work = engines.WORK / "modify"
-    pack = prepared(make_cfg(**{k: v for k, v in sections.items() if k != "numerics"}), engines.ALPHA, engines.BETA,
-                    engines.pack_dir(label))
+    pack = engines.pack_folder(small)
     group = config.RunGroup(engines.ALPHA, engines.BETA, engines.PRESSURE, "A")
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
@@ -81,7 +65,8 @@ def main():
     best: dict[str, dict] = {}
     for _ in range(REPEATS):
         for name, what, edits, overrides in cases:
-            deck = variant_deck(edits, work / name.replace(" ", "_") / "shear_wall.lmp")
+            deck = engines.variant_deck(DECK, edits, work / name.replace(" ", "_").replace("(", "").replace(")", "")
+                                        / "shear_wall.lmp")
             run = run_deck(deck, {**variables, **overrides}, {n: deck.parent / n for n in LEAN_OUTPUTS},
                            deck.parent / "log.lammps", inputs={"prepared.data": pack / "prepared.data"})
             row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"))

@@ -150,95 +150,105 @@ def modify_section(result: dict) -> list[str]:
     rows = result["rows"]
     base = rows[0]
     lines = ["", "## What Modify pays for", "",
-             f"Made by `bench/throughput/modify_costs.py` on {result['machine']}: the shear deck with one piece "
-             f"changed at a time, {result['pack']}, pair_style floe2d, default law, same steps; fastest of "
-             "several runs in turn.", "",
-             "| variant | change | ns / floe-step | Modify ns / floe-step | Modify % | saved vs shipped [ns / floe-step] |",
+             f"Made by `bench/throughput/modify_costs.py` (the second step of `make bench-engines`) on "
+             f"{result['machine']}: the shipped shear deck with one piece changed at a time, {result['pack']}, "
+             "pair_style floe2d, default law, same steps; fastest of several runs in turn. 5-min load average "
+             f"{result['load_average_5min']:.1f} on {result.get('cores', '?')} cores.", "",
+             "| variant | change | ns / floe-step | Modify ns / floe-step | Modify % | cost vs shipped [ns / floe-step] |",
              "| --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         lines.append(f"| {r['variant']} | {r['change'] or '-'} | {r['ns_per_floe_step']:.1f} | "
                      f"{r['modify_ns_per_floe_step']:.1f} | {r['percent']['Modify']:.1f} | "
-                     f"{base['ns_per_floe_step'] - r['ns_per_floe_step']:+.1f} |")
-    lines += [
-        "", "Reading and proposed cuts:", "",
-        "- **Forcing as numbers** is the lever. `fix addforce` with equal-style variables evaluates them every "
-        "step and then calls `addstep_compute(step + 1)`, which makes every time-dependent compute current at the "
-        "next step: `compute stress/atom` of the time series then has the per-atom virial tallied on every step "
-        "(pair and fix rigid), not only on sample steps. The force is constant within a theta step, so the deck "
-        "can pass numbers and set them again at each theta step (`fix drive top addforce $(v_fx_floe) "
-        "$(v_fy_floe) 0.0`, in the loop after theta is set). Same physics to round-off: the time series are "
-        "identical for the first ~7000 steps of the test cell, then part as the flow's chaos amplifies the last "
-        "bits. Not applied to `inputs/shear_wall.lmp` yet: it flips the creep case of "
-        "`tests/test_shear.py::test_steady_flag_on_an_accelerating_and_a_creeping_cell` (theta = 10 deg: "
-        "`quasi_static` turns false), so that test rests on one trajectory of a borderline state and needs a "
-        "margin first.",
-        "- **enforce2d**: with `contact_pair: floe2d` the contact forces have no z component and no in-plane "
-        "torque by construction; the fix only re-zeroes what is zero. Worth dropping for floe2d runs once a test "
-        "checks that z and the in-plane spins stay exactly zero over a shear run; keep it for granular.",
-        "- **Rigid top body**: `aveforce` is cheaper but not the same physics (equal masses, no rotation): keep "
-        "`fix rigid`.",
-        "- **Guard**: evaluated at sample steps only; its cost is within the noise: keep it.",
-        "- **Neighbour skin** below 0.5 d_min: fewer listed pairs (4 per contact at 0.5 d_min) but more rebuilds; "
-        "at 0.25 d_min within the noise of these runs (it cost 6 % on the 1864-floe pack in a separate run), at "
-        "0.1 d_min dearer: no lever, dropped.",
-        "- Run-to-run noise on this machine is ~10 ns / floe-step (compare two repeats of one variant): only the "
-        "forcing saving stands clear of it in every repeat.",
-    ]
-    lines += ["", "Raw numbers: `modify_costs.json`."]
+                     f"{r['ns_per_floe_step'] - base['ns_per_floe_step']:+.1f} |")
+    lines += ["", "Reading:", ""] + MODIFY_READING + ["", "Raw numbers: `modify_costs.json`."]
     return lines
+
+
+# What the Modify table says (written from the committed numbers; update with them).
+MODIFY_READING = []
 
 
 def engine_section(result: dict) -> list[str]:
-    """The table of bench/throughput/engines.py: pair styles and LIGGGHTS on the same packs."""
+    """The table of bench/throughput/engines.py: pair styles, cells and LIGGGHTS on the same packs."""
     rows = result["rows"]
+    cells = result["cells"]
     lines = [
         "", "## Contact pair styles and LIGGGHTS on the same cell", "",
         "Made by `make bench-engines` (`bench/throughput/engines.py`; LIGGGHTS 3.8 from the Debian package, "
-        f"installed as `make crosscheck` does), on {result['machine']}. Same prepared pack, law, time step and steps "
-        f"for every row of a pack (theta = {result['theta_deg']:g} deg, version A, spin-up + window, 10 time-series "
-        "samples, no frames); every variant run several times in turn and the fastest kept (the machine is shared). "
-        "Contacts: touching pairs the pair style evaluates, counted in frames of the granular run. "
-        "ns / contact-step is the Pair time only; ns / floe-step the whole loop.",
+        f"installed as `make crosscheck` does), on {result['machine']}, all rows in one command. Same prepared "
+        f"pack, law, time step and steps for every row of a pack (theta = {result['theta_deg']:g} deg, version A, "
+        "spin-up + window from rest, 10 time-series samples, no frames); every variant run several times in turn "
+        "and the fastest kept (the machine is shared). Cells: "
+        + "; ".join(f"**{k}** = {v}" for k, v in cells.items()) + ". The default cell is floe2d, default law, "
+        "lean; before this cut it was granular, default law, former. Contacts: touching pairs the pair style "
+        "evaluates, counted in frames of a floe2d run. ns / contact-step is the Pair time only; ns / floe-step "
+        "the whole loop.",
         "",
-        f"Machine load (5-min load average on {result.get('cores', '?')} cores) before and after: "
-        + " and ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
+        f"Machine load (5-min load average on {result.get('cores', '?')} cores) at the start and after each "
+        "pack: " + ", ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
         "every absolute number is inflated and noisy; the ratios of variants run in turn are the reliable part.",
         "",
-        "| pack | engine | pair style | law | floes | steps | contacts | ns / floe-step | ns / contact-step | "
+        "| pack | engine | pair style | law | cell | floes | steps | contacts | ns / floe-step | ns / contact-step | "
         "Pair % | Neigh % | Comm % | Modify % |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
         p = r["percent"]
-        lines.append(f"| {r['pack']} | {r['engine']} | {r['pair']} | {r['law']} | {r['atoms']} | {r['steps']} | "
-                     f"{r['contacts']:.0f} | {r['ns_per_floe_step']:.1f} | {r['ns_per_contact_step']:.1f} | "
+        lines.append(f"| {r['pack']} | {r['engine']} | {r['pair']} | {r['law'].split(' (')[0]} | {r['cell']} | "
+                     f"{r['atoms']} | {r['steps']} | {r['contacts']:.0f} | {r['ns_per_floe_step']:.1f} | "
+                     f"{r['ns_per_contact_step']:.1f} | "
                      + " | ".join(f"{p[k]:.1f}" for k in ("Pair", "Neigh", "Comm", "Modify")) + " |")
-    lines += ["", "Speed ratios (per floe-step, same pack and law):", ""]
-    by = {(r["pack"], r["engine"], r["pair"], r["law"]): r for r in rows}
-    for (pack, engine, pair, law), r in by.items():
-        if pair != "floe2d":
-            continue
-        ref = by.get((pack, "LAMMPS", "granular", law))
-        lig = by.get((pack, "LIGGGHTS 3.8", "gran hooke/stiffness", law))
-        parts = [f"{ref['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x granular (Pair alone "
-                 f"{ref['ns_per_contact_step'] / r['ns_per_contact_step']:.2f}x)"] if ref else []
-        if lig:
-            parts.append(f"{lig['ns_per_floe_step'] / r['ns_per_floe_step']:.2f}x LIGGGHTS")
-        lines.append(f"- {pack}, {law} law: floe2d runs at " + ", ".join(parts) + ".")
-    lines += [
-        "- Pair: floe2d costs about half of `pair_style granular` per contact-step (the sub-model dispatch and the "
-        "3d vectors gone); the whole loop gains less because Modify (integration, rigid top, forcing, per-atom "
-        "virial) is untouched and becomes the largest share after Pair.",
-        "- Against LIGGGHTS the floe2d cell is ahead by 0.9-1.3x over the runs made so far on this loaded machine: "
-        "short of the 1.5x target. The measured lever that is left is the forcing (next section: ~25 % of the "
-        "floe2d cell), which needs a margin in one test before the deck takes it; the LIGGGHTS deck pays the "
-        "same per-step variable forcing, so it must take the same cut for the comparison to stay like for like.",
-        "- Not measured here: the ~9 000 and ~30 000 floe packs (their preparation alone takes longer than this "
-        "shared machine allows) and 2 ranks (2 ranks on 2 busy cores time the scheduler, not the code). "
-        "1 vs 2 ranks give the same trajectories to round-off (tests/test_pair_floe2d.py).",
+    lines += ["", "Laws: default = coeff_restitution, x_gamma_t 0.5 (the project's); matched = mass_velocity, no "
+              "tangential damping (what LIGGGHTS's hooke/stiffness computes).", "",
+              "Speed ratios (per floe-step, same pack; > 1: the first is faster):", ""]
+    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows}
+    lig = ("LIGGGHTS 3.8", "gran hooke/stiffness")
+    comparisons = [
+        ("default cell against the former default cell (granular, former)",
+         ("LAMMPS", "floe2d", "default", "lean"), ("LAMMPS", "granular", "default", "former")),
+        ("floe2d against granular, matched law, lean cell (Pair alone per contact-step in brackets)",
+         ("LAMMPS", "floe2d", "matched", "lean"), ("LAMMPS", "granular", "matched", "lean")),
+        ("floe2d lean against floe2d former, matched law (the lean cell's cut)",
+         ("LAMMPS", "floe2d", "matched", "lean"), ("LAMMPS", "floe2d", "matched", "former")),
+        ("LIGGGHTS lean against LIGGGHTS former (the forcing cut in its deck)",
+         (*lig, "matched", "lean"), (*lig, "matched", "former")),
+        ("**floerheo's default cell against LIGGGHTS, same (matched) law, both lean**",
+         ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean")),
+        ("the same, both former (the comparison as it stood)",
+         ("LAMMPS", "floe2d", "matched", "former"), (*lig, "matched", "former")),
+        ("default cell with its default law (tangential damping: more work per contact) against LIGGGHTS lean",
+         ("LAMMPS", "floe2d", "default", "lean"), (*lig, "matched", "lean")),
     ]
-    lines += ["", "Raw numbers: `engines.json`."]
+    packs = list(dict.fromkeys(r["pack"] for r in rows))
+    against_liggghts = []
+    for text, new_key, ref_key in comparisons:
+        parts = []
+        for pack in packs:
+            new, ref = by.get((pack, *new_key)), by.get((pack, *ref_key))
+            if new and ref:
+                ratio = ref["ns_per_floe_step"] / new["ns_per_floe_step"]
+                part = f"{pack}: {ratio:.2f}x"
+                if "contact-step" in text:
+                    part += f" ({ref['ns_per_contact_step'] / new['ns_per_contact_step']:.2f}x)"
+                parts.append(part)
+                if text.startswith("**"):
+                    against_liggghts.append(ratio)
+        if parts:
+            lines.append(f"- {text}: " + "; ".join(parts) + ".")
+    if against_liggghts:
+        met = min(against_liggghts) >= 1.5
+        lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
+                  f"{'met' if met else 'not met'}** (lowest {min(against_liggghts):.2f}x over the "
+                  f"{len(against_liggghts)} packs measured)."]
+    if result.get("not_measured"):
+        lines += ["", "Not measured: " + ", ".join(result["not_measured"]) + " (their prepared packs from "
+                  "`bench/preparation` did not exist when this command ran)."]
+    lines += [""] + ENGINE_READING + ["", "Raw numbers: `engines.json`."]
     return lines
+
+
+# What the engines table says (written from the committed numbers; update with them).
+ENGINE_READING = []
 
 
 if __name__ == "__main__":
