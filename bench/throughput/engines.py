@@ -22,8 +22,10 @@ import json
 import os
 import platform
 import re
+import resource
 import shutil
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,7 +36,7 @@ from scipy.spatial import cKDTree
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import LEAN_OUTPUTS, loop_times, make_cfg, prepared, timed_shear  # noqa: E402
+from common import LEAN_OUTPUTS, loop_cpu_seconds, loop_times, make_cfg, prepared, timed_shear  # noqa: E402
 from crosscheck.run import LIGGGHTS_DECK, run_liggghts  # noqa: E402
 
 from floerheo import config, contact, dumps  # noqa: E402
@@ -85,8 +87,12 @@ FORMER_FORCING = [
 FORMER_ENFORCE2D = [('if "${contact_pair} != floe2d" then "fix plane all enforce2d"', "fix plane all enforce2d")]
 FORMER_LAMMPS = FORMER_FORCING + FORMER_ENFORCE2D
 FORMER_LIGGGHTS = [("fix drive top addforce ${fx_floe} ${fy_floe} 0.0", "fix drive top addforce v_fx_floe v_fy_floe 0.0")]
+# LIGGGHTS's 3d contact vectors keep z at 0 in a 2d pack too: its deck could drop enforce2d as
+# floe2d's does; timed as a bound, the cell LIGGGHTS would run with that cut as well.
+NO_ENFORCE2D_LIGGGHTS = [("fix plane all enforce2d\n", "")]
 CELLS = {"former": "former (forcing by variables, enforce2d)",
-         "lean": "lean (forcing as numbers; floe2d without enforce2d)"}
+         "lean": "lean (forcing as numbers; floe2d without enforce2d)",
+         "lean, no enforce2d": "LIGGGHTS lean without its enforce2d"}
 # (engine, pair style, law, cell) of every timed variant, in the order they run
 VARIANTS = [
     ("LAMMPS", "granular", DEFAULT_LAW, "former"),  # the former default cell
@@ -96,6 +102,7 @@ VARIANTS = [
     ("LAMMPS", "floe2d", MATCHED, "lean"),
     ("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, "former"),
     ("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, "lean"),
+    ("LIGGGHTS 3.8", "gran hooke/stiffness", MATCHED, "lean, no enforce2d"),
 ]
 
 
@@ -142,18 +149,41 @@ def _contacts(frames_path: Path, L_x1_m: float) -> float:
     return float(np.mean(counts))
 
 
-def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts, cell="lean"):
+class CpuShare:
+    """CPU time / wall time of the engine processes run inside a ``with`` block (user + system
+    time of waited-for children): on a machine loaded beyond its cores an engine gets a share
+    of a core, and its `Loop time` (wall) counts the other jobs' turns too. (For LAMMPS it
+    includes its Python launcher's start: LAMMPS's own per-loop CPU use is used instead.)"""
+
+    def __enter__(self):
+        self.t0, self.r0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return self
+
+    def __exit__(self, *exc):
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (r.ru_utime - self.r0.ru_utime) + (r.ru_stime - self.r0.ru_stime)
+        self.share = min(1.0, cpu / (time.perf_counter() - self.t0))
+
+
+def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts, cell="lean", cpu_share=1.0):
+    """One timed run's core-seconds of its timed loops: LAMMPS's own CPU use of each loop
+    (printed after it), or, for LIGGGHTS (which prints none), the loops' wall time times the
+    process's CPU share ``cpu_share`` (taken as even over the run, its setup short)."""
     loops = [lt for lt in loop_times(log) if lt[1] > 0]
-    seconds = mpi_tasks * sum(lt[0] for lt in loops)  # core-seconds
     steps = sum(lt[1] for lt in loops)
+    wall = mpi_tasks * sum(lt[0] for lt in loops)
+    own = [cpu for cpu, n in loop_cpu_seconds(log) if n > 0]
+    seconds = mpi_tasks * sum(own) if len(own) == len(loops) else wall * cpu_share  # core-seconds
     atoms = loops[-1][2]
     sections = {k: mpi_tasks * v for k, v in _timing_sections(log).items()}
     if "Modify" not in sections and "Other" in sections:
         sections["Modify"] = sections.pop("Other")  # LIGGGHTS 3.8 books its fixes under Other
     total = sum(sections.values()) or float("nan")
+    pair_seconds = sections.get("Pair", np.nan) * seconds / wall  # the section's wall time, as core-time
     return {"pack": pack_label, "engine": engine, "pair": pair, "law": law, "cell": cell, "mpi_tasks": mpi_tasks,
-            "atoms": atoms, "steps": steps, "seconds": seconds, "ns_per_floe_step": 1e9 * seconds / (steps * atoms),
-            "contacts": contacts, "ns_per_contact_step": 1e9 * sections.get("Pair", np.nan) / (steps * contacts),
+            "atoms": atoms, "steps": steps, "seconds": seconds, "wall_seconds": wall, "cpu_share": seconds / wall,
+            "ns_per_floe_step": 1e9 * seconds / (steps * atoms),
+            "contacts": contacts, "ns_per_contact_step": 1e9 * pair_seconds / (steps * contacts),
             "percent": {k: 100 * sections.get(k, np.nan) / total for k in ("Pair", "Neigh", "Comm", "Modify")}}
 
 
@@ -198,7 +228,9 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
              ("LAMMPS", "former"): variant_deck(INPUTS_DIR / "shear_wall.lmp", FORMER_LAMMPS,
                                                 work / "former" / "shear_wall.lmp"),
              ("LIGGGHTS 3.8", "former"): variant_deck(LIGGGHTS_DECK, FORMER_LIGGGHTS,
-                                                      work / "former" / "shear_wall.liggghts")}
+                                                      work / "former" / "shear_wall.liggghts"),
+             ("LIGGGHTS 3.8", "lean, no enforce2d"): variant_deck(LIGGGHTS_DECK, NO_ENFORCE2D_LIGGGHTS,
+                                                                  work / "no_enforce2d" / "shear_wall.liggghts")}
     # the contacts: frames of one floe2d run
     out = work / "contacts"
     run = timed_shear(base, folder, out, group, extra={**lean, "dump_frames": 1, "frames_per_window": 4},
@@ -208,19 +240,22 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
     best: dict[tuple, dict] = {}
     for _ in range(pack.repeats):
         for engine, pair, law, which in VARIANTS:
-            out = work / f"{engine.split()[0]}_{pair.split()[0]}_{'matched' if law == MATCHED else 'default'}_{which}"
+            law_name = "matched" if law == MATCHED else "default"
+            out = work / re.sub(r"[^a-z0-9]+", "_", f"{engine} {pair} {law_name} {which}".lower())
             deck = decks[(engine, which)]
             if engine == "LAMMPS":
                 cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": pair})
-                run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0},
-                                  publish=LEAN_OUTPUTS, deck=deck)
+                with CpuShare() as cpu:
+                    run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0},
+                                      publish=LEAN_OUTPUTS, deck=deck)
                 log = run["log"]
             elif with_liggghts:
-                run_liggghts(base, folder, THETA, gamma_n, cell, out, deck=deck)
+                with CpuShare() as cpu:
+                    run_liggghts(base, folder, THETA, gamma_n, cell, out, deck=deck)
                 log = (out / "log.liggghts").read_text()
             else:
                 continue
-            _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which))
+            _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which, cpu.share))
     return list(best.values())
 
 
@@ -236,7 +271,7 @@ def _keep(best: dict, row: dict) -> None:
     else:
         best[key]["repeats"] = row["repeats"]
     print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['ns_per_floe_step']:.1f} ns/floe-step",
-          flush=True)
+          f"(CPU share {row['cpu_share']:.2f})", flush=True)
 
 
 def main():

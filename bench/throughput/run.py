@@ -165,7 +165,27 @@ def modify_section(result: dict) -> list[str]:
 
 
 # What the Modify table says (written from the committed numbers; update with them).
-MODIFY_READING = []
+MODIFY_READING = [
+    "- **Forcing as numbers** (shipped): `fix addforce` with equal-style variables evaluates them every step "
+    "and then calls `addstep_compute(step + 1)`, which makes every time-dependent compute current at the next "
+    "step: `compute stress/atom` of the time series then had the per-atom virial tallied on every step (pair "
+    "and fix rigid), not only on sample steps. The force is constant within a theta step, so the deck passes "
+    "it as numbers (`%.17g`, the double itself) and sets them again at each theta step: 12 ns / floe-step of "
+    "55 saved. The creep case of `tests/test_shear.py::test_steady_flag_on_an_accelerating_and_a_creeping_cell` "
+    "moved from theta = 10 deg (near this pack's yield point, where a trajectory differing at round-off "
+    "flows) to 5 deg, clearly creeping on every trajectory tried.",
+    "- **enforce2d dropped with floe2d** (shipped): it only re-zeroed what is zero; 2 ns / floe-step, small "
+    "but dearer in each of the 5 repeats run side by side. "
+    "`tests/test_pair_floe2d.py::test_shear_cell_stays_in_plane_without_enforce2d` checks z, v_z, f_z, "
+    "omega_x, omega_y and the in-plane torques stay exactly 0 through a version-B shear run; granular keeps "
+    "the fix.",
+    "- **Rigid top body**: `aveforce` (with its own integration of the top floes) costs more, +7 ns, and is "
+    "not the same physics (equal masses, no rotation): `fix rigid` stays, no lever.",
+    "- **Neighbour skin** below 0.5 d_min: fewer listed pairs but more rebuilds; +1 ns at 0.25 d_min, +3 ns "
+    "at 0.1 d_min: no lever, dropped.",
+    "- The guard (evaluated every 2 contact times; its cost was within the noise in an earlier run of this "
+    "table) was not varied here.",
+]
 
 
 def engine_section(result: dict) -> list[str]:
@@ -214,6 +234,8 @@ def engine_section(result: dict) -> list[str]:
          (*lig, "matched", "lean"), (*lig, "matched", "former")),
         ("**floerheo's default cell against LIGGGHTS, same (matched) law, both lean**",
          ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean")),
+        ("the same against LIGGGHTS lean without its enforce2d (were its deck to take that cut too)",
+         ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean, no enforce2d")),
         ("the same, both former (the comparison as it stood)",
          ("LAMMPS", "floe2d", "matched", "former"), (*lig, "matched", "former")),
         ("default cell with its default law (tangential damping: more work per contact) against LIGGGHTS lean",
@@ -248,7 +270,33 @@ def engine_section(result: dict) -> list[str]:
 
 
 # What the engines table says (written from the committed numbers; update with them).
-ENGINE_READING = []
+ENGINE_READING = [
+    "Reading:",
+    "",
+    "- Core-time, not wall time: on this machine, loaded to 4x its cores, an engine gets 20-50 % of a "
+    "core and its `Loop time` counts the other jobs' turns. LAMMPS prints each loop's CPU use (taken here); "
+    "LIGGGHTS prints none, so its loops' wall time is scaled by its process's CPU share (user + system time "
+    "over wall time). Repeats then agree within ~10 % (they scattered by up to 2x in wall time). The earlier "
+    "wall-time tables of this section (1.14-1.17x LIGGGHTS for the former floe2d cell) were inflated by "
+    "that scheduling: in core-time the former cell ran at 0.77-0.94x LIGGGHTS.",
+    "- The lean cell pays: the default cell costs half of the former default cell (granular, former: 1.9x "
+    "faster); floe2d against granular is 1.7x in the lean cell, the lean deck against the former 1.3x with "
+    "floe2d. The forcing cut saves 12 ns / floe-step of floe2d's 55 (next section), enforce2d 2 ns.",
+    "- LIGGGHTS gains nothing measurable from the same cut (1.01-1.03x): its equal-style addforce does not "
+    "cost it the per-step per-atom virial the LAMMPS deck paid (why was not traced in its source). So the "
+    "former comparison charged LAMMPS ~12 ns / floe-step that LIGGGHTS did not pay; the lean decks are like "
+    "for like.",
+    "- Against LIGGGHTS, same law, same pack, same steps: the default cell runs at 0.98x (536 floes) and "
+    "1.19x (1 864 floes). Per contact-step floe2d's Pair is 1.17x and 1.31x faster than LIGGGHTS's "
+    "hooke/stiffness; Modify (integration, rigid top, forcing, time series, guard) costs LAMMPS 13-16 ns / "
+    "floe-step against LIGGGHTS's 14-15, and Comm 3 ns against 1.5 (ghost velocities, `comm_modify mode "
+    "multi`). 1.5x LIGGGHTS would need ~30 ns / floe-step on the small pack: more than the deck can cut, "
+    "since Pair alone costs 24 ns there. Left: a 2d integrator (nve/sphere integrates 3d vectors), the "
+    "per-contact work of floe2d (history lookup for every listed pair, 4 per contact at skin 0.5 d_min) "
+    "and Comm.",
+    "- Not measured: 2 ranks (2 ranks on 2 busy cores time the scheduler, not the code); 1 vs 2 ranks give "
+    "the same trajectories to round-off (tests/test_pair_floe2d.py).",
+]
 
 
 if __name__ == "__main__":
