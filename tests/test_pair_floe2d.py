@@ -6,6 +6,7 @@ import json
 import subprocess
 
 import numpy as np
+import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
@@ -207,26 +208,31 @@ SE_COLUMN = {"mu": "mu_se", "p_c_Pa": "p_c_se", "gamma_dot_per_s": "gamma_dot_se
 
 
 def test_shear_cell_matches_granular_within_statistical_error(sheared_run, prepared_pack, test_cfg, tmp_path):
-    """The test config's shear run with floe2d: its time series equals granular's until the
-    flow's chaos amplifies round-off (~5000 steps here), and its reduced mu, p^c, shear rate and
-    phi lie within 3 combined standard errors of the two runs (at least the trajectory spread above)."""
-    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
+    """The test config's shear run (floe2d, the default) against the same run with granular:
+    their time series are equal until the flow's chaos amplifies round-off (~3000 steps here),
+    and the reduced mu, p^c, shear rate and phi lie within 3 combined standard errors of the two
+    runs (at least the trajectory spread above)."""
+    assert test_cfg["numerics"]["contact_pair"] == "floe2d"
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "granular"}})
     group = config.RunGroup(1.5, 10.0, 6000.0, "A")
     shear.run_shear(cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", tmp_path,
                     tmp_path / "log.lammps")
-    assert "pair_style  floe2d" in (tmp_path / "log.lammps").read_text()
-    ref_ts, new_ts = (np.loadtxt(d / "timeseries.txt") for d in (sheared_run, tmp_path))
+    assert "pair_style  granular" in (tmp_path / "log.lammps").read_text()
+    ref_ts, new_ts = (np.loadtxt(d / "timeseries.txt") for d in (tmp_path, sheared_run))
     assert ref_ts.shape == new_ts.shape
-    early = ref_ts[:, 0] < 4000  # steps
-    assert early.sum() >= 10
-    scale = np.abs(ref_ts[early]).max(axis=0)  # per column
+    early = ref_ts[:, 0] < 3000  # steps
+    assert early.sum() >= 8
+    scale = np.abs(ref_ts[early]).max(axis=0)  # per column, the stress components' against
+    scale[-3:] = scale[-3:].max()  # the tensor's largest (S_xy alone is near 0 at theta = 0)
     # The blow-up guard re-evaluates every contact through compute pair/local every 2 contact
     # times, which nudges granular's trajectory at round-off (its single() touches the contact
-    # state; floe2d's does not): the series agree to 1e-5 before chaos amplifies that.
+    # state; floe2d's does not): the series agree to 1e-5 before chaos amplifies that. Measured
+    # on this pack: identical to the last digit for 1500 steps, then at most 2e-6 by step 3000,
+    # growing ~2.5x every 370 steps.
     assert np.all(np.abs(new_ts[early] - ref_ts[early]) <= 1e-5 * scale)
     info = json.loads((prepared_pack / "fsd.json").read_text())
-    ref, _ = reduce.reduce_run(sheared_run, info, test_cfg)
-    new, _ = reduce.reduce_run(tmp_path, info, cfg)
+    ref, _ = reduce.reduce_run(tmp_path, info, cfg)
+    new, _ = reduce.reduce_run(sheared_run, info, test_cfg)
     # Within 3 combined standard errors of the two runs' own estimates (the autocorrelation-time
     # errors the replica study confirms, bench/replicas), and never tighter than the trajectory
     # spread measured above.
@@ -266,3 +272,30 @@ def test_lees_edwards_mode_equals_granular_until_chaos(tmp_path):
 def _raw(cfg: dict) -> dict:
     """A validated config as raw input again (validate refuses nothing it filled in)."""
     return json.loads(json.dumps(cfg))
+
+
+@pytest.mark.parametrize("pair", ["floe2d", "granular"])
+def test_shear_cell_stays_in_plane_without_enforce2d(tmp_path, test_cfg, prepared_pack, pair):
+    """The shear deck drops fix enforce2d with floe2d (its forces have no z component and its
+    torques no in-plane one, nor has any other force of the cell: forcing, rigid top, drag):
+    z, v_z, f_z, omega_x, omega_y and the in-plane torques stay exactly 0 through a version-B
+    shear run (drag on) and 2000 steps more, written every 100. granular keeps the fix."""
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": pair}})
+    radii = pd.read_csv(prepared_pack / "floes.csv").r_m
+    variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, "B"), radii)
+    variables.update(theta_start=20.0, n_theta=1, spinup_time=10.0, window_time=20.0, dump_contacts=0)
+    run = lammps_run.run_deck(DECKS / "shear_in_plane.lmp", {**variables, "data_in": "prepared.data"},
+                              {name: tmp_path / name for name in ("plane.dump", "frames_0.dump")},
+                              tmp_path / "log.lammps", inputs={"prepared.data": prepared_pack / "prepared.data"})
+    fixes = [line.split()[3] for line in run.log_text.splitlines() if line.startswith("fix ")]
+    assert ("enforce2d" in fixes) == (pair == "granular") and "floe/drag" in fixes
+    after = read_custom_dump(tmp_path / "plane.dump")
+    assert len(after) >= 20  # every 100 steps of the 2000
+    for name in ("z", "vz", "fz", "omegax", "omegay", "tqx", "tqy"):
+        assert np.all(column(after, name)[1] == 0.0), name
+    during = read_custom_dump(tmp_path / "frames_0.dump")
+    for name in ("z", "vz"):
+        assert np.all(column(during, name)[1] == 0.0), name
+    # The layer flows and spins: these zeros are not those of a pack at rest [m/s, rad/s].
+    assert np.abs(column(during, "vx")[1][-1]).max() > 1e-3
+    assert np.abs(column(during, "omegaz")[1][-1]).max() > 1e-4
