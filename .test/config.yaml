@@ -28,3 +28,7 @@ shear:
 output:
   frames_per_window: 10
   timeseries_per_window: 40
+  # The reduction reads the in-situ records; the tests also read the floe and contact frames
+  # (the frame-based reduction, the results API's frames and MDAnalysis Universe).
+  floe_frames: true
+  contact_frames: true

@@ -6,7 +6,7 @@ output: Snakemake's clean-up of a failed job leaves it, and only a run that publ
 its outputs removes it. The deck (inputs/include/checkpoint.lmp) writes a LAMMPS
 restart ``checkpoint-<step>.restart`` there at the end of every theta step or rate
 and every ``run.checkpoint_minutes`` of wall time within one; its outputs (time
-series, frames) grow in the same folder.
+series, in-situ records, frames) grow in the same folder.
 
 Started again (after kill -9, SIGTERM from a time limit, a crash), ``run`` finds the
 newest complete restart, cuts every output back to the records written before that
@@ -105,6 +105,21 @@ def trim_dump(path: Path, step: int) -> None:
         path.write_text("".join(lines[:end]))
 
 
+def trim_records(path: Path, step: int) -> None:
+    """Keep a fix ave/time file's records before ``step`` (the resumed run's fix writes the one at
+    ``step`` again when it falls on a frame): rows of one record each, or (mode vector) blocks
+    headed by a "step rows" line; comment lines stay."""
+    lines = _complete_lines(path)
+    blocks = any(line.startswith("# TimeStep Number-of-rows") for line in lines)
+    end = len(lines)
+    for i, line in enumerate(lines):
+        parts = line.split()
+        if not line.startswith("#") and (len(parts) == 2 or not blocks) and int(parts[0]) >= step:
+            end = i
+            break
+    path.write_text("".join(lines[:end]))
+
+
 def drop_repeated_headers(path: Path) -> None:
     """A resumed run's fix print appends its title line again: keep the first only."""
     lines = path.read_text().splitlines(keepends=True)
@@ -127,6 +142,8 @@ def resume_variables(folder: Path, run_key: str) -> dict:
             trim_timeseries(folder / "timeseries.txt", step)
         for dump in folder.glob("*.dump"):
             trim_dump(dump, step)
+        for record in [*folder.glob("insitu_*.txt"), *folder.glob("bins_*.txt")]:
+            trim_records(record, step)
         if (folder / "log.lammps").is_file():  # this attempt's log follows the earlier ones
             n = len(list(folder.glob("log.lammps.[0-9]*"))) + 1
             (folder / "log.lammps").rename(folder / f"log.lammps.{n}")

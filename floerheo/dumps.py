@@ -1,8 +1,9 @@
 """Read what the shear decks write, and refuse files that are not what the run said it wrote.
 
 Files: LAMMPS dumps (per-floe frames of `dump custom`, per-contact frames of
-`dump local`), the `fix print` time series, the `fix ave/chunk` profiles of the
-Lees-Edwards deck, and cell.json (the deck's geometry and step counts).
+`dump local`), the `fix print` time series, the wall deck's in-situ records (`fix
+ave/time`, floerheo/insitu.py), the `fix ave/chunk` profiles of the Lees-Edwards deck,
+and cell.json (the deck's geometry and step counts).
 
 A file cut short (a killed run, a full disk, a copy interrupted) parses as a
 shorter but plausible run. Every reader therefore checks what it reads against
@@ -31,6 +32,16 @@ import pandas as pd
 
 CONTACT_COLUMNS = ["i", "j", "type_i", "type_j", "fn_x", "fn_y", "ft_x", "ft_y", "dx", "dy"]
 FRAME_COLUMNS = ["id", "type", "radius", "x", "y", "vx", "vy", "omegaz"]
+# The wall deck's in-situ records (floerheo/insitu.py): the columns of insitu_<k>.txt after its step (the deck's fix ave/time insitu_frame, in order).
+RECORD_COLUMNS = ["S_11_Nm", "S_12_Nm", "S_21_Nm", "S_22_Nm",  # sum w f_a l_b over contacts [N m]
+                  "F_bottom_N", "Z_bottom_Nm", "F_top_N", "Z_top_Nm",  # contact-line sums (absolute x2)
+                  "bottom_shift_m", "thick_m", "z_lo_m", "z_hi_m",
+                  "mass_kg", "mz_kg_m", "mzz_kg_m2", "mvx_kg_m_s", "mzvx_kg_m2_s",  # layer floes
+                  "rot_J",  # sum over layer floes of M Omega^2, M = m r^2 / 2
+                  "drag_mid_N", "drag_top_N",  # x1 drag: layer floes at their share z / H, top body
+                  "strip_area_m2"]  # floe area between the frame's lines z_lo, z_hi
+# The columns of each bin's row in bins_<k>.txt (layer floes of the bin; v in m/s, m in kg).
+BIN_COLUMNS = ["n", "m", "mvx", "mvy", "mvxx", "mvyy", "mvxy", "vx", "vy", "vxx", "vyy"]
 
 
 class TruncatedOutputError(ValueError):
@@ -303,6 +314,75 @@ def read_chunk_profiles(path: str | Path, expected_frames: int | None = None) ->
     return np.array(frames).reshape(len(frames), n_chunks or 0, 4)
 
 
+def _data_lines(path: Path) -> list[list[str]]:
+    """The split data lines of a fix ave/time file (its comment lines, repeated where a
+    resumed run appended to it, left out)."""
+    return [ln.split() for ln in _lines(path) if ln.strip() and not ln.startswith("#")]
+
+
+def _floats(path: Path, rows: list[list[str]], what: str) -> np.ndarray:
+    try:
+        return np.array(rows, dtype=float)
+    except ValueError as exc:
+        raise TruncatedOutputError(path, f"{what}: a value is not a number ({exc})") from None
+
+
+def _check_steps(path: Path, steps: np.ndarray) -> None:
+    if steps.size > 1 and np.any(np.diff(steps) <= 0):
+        raise TruncatedOutputError(path, "its steps do not increase (a record written twice)")
+
+
+def read_insitu(path: str | Path, expected_frames: int | None = None) -> pd.DataFrame:
+    """The wall deck's per-frame in-situ record of one window (insitu_<k>.txt, fix ave/time):
+    step and RECORD_COLUMNS."""
+    path = Path(path)
+    rows = _data_lines(path)
+    bad = next((i for i, r in enumerate(rows) if len(r) != 1 + len(RECORD_COLUMNS)), None)
+    if bad is not None:
+        raise TruncatedOutputError(path, f"data row {bad + 1} holds {len(rows[bad])} values, "
+                                         f"not {1 + len(RECORD_COLUMNS)}")
+    data = _floats(path, rows, "a row").reshape(len(rows), 1 + len(RECORD_COLUMNS))
+    _check_steps(path, data[:, 0])
+    _check_count(path, "frames", len(rows), expected_frames)
+    out = pd.DataFrame(data[:, 1:], columns=RECORD_COLUMNS)
+    out.insert(0, "step", data[:, 0].astype(int))
+    return out
+
+
+def read_insitu_bins(path: str | Path, expected_frames: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The wall deck's per-frame velocity moments per x2 bin of one window (bins_<k>.txt, fix
+    ave/time mode vector): (steps, array (frames, bins, BIN_COLUMNS))."""
+    path = Path(path)
+    rows, steps, blocks, i = _data_lines(path), [], [], 0
+    while i < len(rows):
+        if len(rows[i]) != 2:
+            raise TruncatedOutputError(path, f"no block header (step, number of bins) at data row {i + 1}")
+        step, n = (int(v) for v in _floats(path, [rows[i]], "a block header")[0])
+        block = rows[i + 1:i + 1 + n]
+        if len(block) < n or any(len(r) != 1 + len(BIN_COLUMNS) for r in block):
+            raise TruncatedOutputError(path, f"the block of step {step} does not hold {n} rows of "
+                                             f"{1 + len(BIN_COLUMNS)} values")
+        if blocks and n != blocks[0].shape[0]:
+            raise TruncatedOutputError(path, f"the block of step {step} holds {n} bins, the first {blocks[0].shape[0]}")
+        steps.append(step)
+        blocks.append(_floats(path, block, f"the block of step {step}")[:, 1:])
+        i += 1 + n
+    steps = np.array(steps, dtype=int)
+    _check_steps(path, steps)
+    _check_count(path, "frames", len(blocks), expected_frames)
+    return steps, np.array(blocks).reshape(len(blocks), blocks[0].shape[0] if blocks else 0, len(BIN_COLUMNS))
+
+
+def read_insitu_window(run_dir: str | Path, window: int, expected_frames: int | None = None):
+    """(record, bins) of one window of a wall run, checked against each other: the same frame steps."""
+    run_dir = Path(run_dir)
+    record = read_insitu(run_dir / f"insitu_{window}.txt", expected_frames)
+    steps, bins = read_insitu_bins(run_dir / f"bins_{window}.txt", expected_frames)
+    if not np.array_equal(steps, record.step.to_numpy()):
+        raise TruncatedOutputError(run_dir / f"bins_{window}.txt", f"its steps differ from insitu_{window}.txt's")
+    return record, bins
+
+
 # --- a whole run folder -------------------------------------------------------------------
 
 def check_run_dir(run_dir: str | Path) -> RunCounts:
@@ -315,7 +395,14 @@ def check_run_dir(run_dir: str | Path) -> RunCounts:
     ts = read_timeseries(run_dir / "timeseries.txt", counts.window_samples)
     for k in range(len(counts.window_samples)):
         if counts.frames is not None:
-            read_frames(run_dir / f"frames_{k}.dump", counts.frames[k])
+            written = [f for f in (f"insitu_{k}.txt", f"frames_{k}.dump") if (run_dir / f).exists()]
+            if not written:
+                raise FileNotFoundError(f"{run_dir}: neither in-situ records (insitu_{k}.txt) nor floe frames "
+                                        f"(frames_{k}.dump) of theta step {k}")
+            if (run_dir / f"insitu_{k}.txt").exists():
+                read_insitu_window(run_dir, k, counts.frames[k])
+            if (run_dir / f"frames_{k}.dump").exists():
+                read_frames(run_dir / f"frames_{k}.dump", counts.frames[k])
             if (run_dir / f"contacts_{k}.dump").exists():
                 read_contacts(run_dir / f"contacts_{k}.dump", counts.frames[k])
         else:

@@ -1,18 +1,24 @@
 """Reduce one shear run to stresses, mu, I and phi per theta step (spec sections 4, 6, 7).
 
-Reading (dumps.py) is kept apart from the maths: ``frame_series`` turns a window's floe and
-contact frames into per-frame series, ``window_row`` turns those series and the top-body
-time series into one row of steps.csv, and ``inertial_columns`` and ``usability`` (shared
-with the Lees-Edwards mode) give the inertial numbers and the flags. Per averaging window:
+Reading (dumps.py) is kept apart from the maths: the wall deck sums what the reduction needs on
+every frame step of a window (its in-situ records, insitu.py); ``reduce_run`` reads them, or makes
+the same sums from the floe and contact frames of a run that wrote them (``source="frames"``,
+``frame_series``); insitu.series_from_sums turns the sums into per-frame series, ``window_row``
+turns those series and the top-body time series into one row of steps.csv, and
+``inertial_columns`` and ``usability`` (shared with the Lees-Edwards mode) give the inertial
+numbers and the flags. Per averaging window:
 
   - control volume V = L_x1 H, H the distance between the force-weighted contact lines of
-    the layer with the frozen bottom and with the rigid top (stress.contact_line_heights);
-    without contact frames, H is the height from the frozen line to the top body's lower line;
-  - contact stress sigma^c over V from the per-contact frames (or the summed stress/atom);
+    the layer with the frozen bottom and with the rigid top (stress.contact_line_heights) over
+    the window's frames; from floe frames without contact frames, H is the height from the
+    frozen line to the top body's lower line;
+  - contact stress sigma^c over V from the contact sums (both off-diagonals, not symmetrised),
+    or from the summed stress/atom of the time series;
   - kinetic stress with fluctuations about the window's binned mean velocity profile u(x2)
-    (mass-weighted, ``reduce.profile_bins`` bins), plus the rotational part (1/2V) sum M Omega^2;
-  - p^c, tau^c, mu = tau^c/p^c, mu^t from the total stress, phi = floe area inside the layer
-    (disc-strip intersections of every floe) / V;
+    (mass-weighted, ``reduce.profile_bins`` bins of the layer's reduced height), plus the
+    rotational part (1/2V) sum M Omega^2;
+  - p^c, tau^c, mu = tau^c/p^c, mu^t from the total stress, phi = floe area between a frame's
+    contact lines (disc-strip intersections of every floe) / that strip's area, averaged over frames;
   - gamma_dot two ways: the boundary rate V_top / L_x2 and the layer rate, the mass-weighted
     slope du1/dx2 of the sheared floes' velocities (per frame; mean and block error);
   - I = d gamma_dot sqrt(rho / p^c) for each d_a definition and each rate;
@@ -32,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import blocking, dumps, fsd, stress
+from . import blocking, dumps, fsd, insitu, stress
 
 KINETIC_REFERENCE = "binned mean velocity profile u(x2) of the averaging window"
 CONTROL_VOLUME = {True: "force-weighted contact lines with the frozen bottom and the rigid top",
@@ -42,107 +48,35 @@ SHEAR_RATES = {"layer": "gamma_dot_layer_per_s", "boundary": "gamma_dot_per_s"}
 
 def frame_series(frames, contacts, cell: dict, cfg: dict, n_bins: int, drag: bool = False):
     """Per-frame series of a window (stresses [Pa], layer height [m], layer rate [1/s], phi,
-    drag term [Pa]) and the window's velocity profile. ``contacts``: {step: array} or None."""
-    h = cfg["floe"]["thickness_m"]
-    areal = cfg["floe"]["density_kg_m3"] * h
-    L_x1 = cell["L_x1_m"]
-    first = frames[0]
-    mass = areal * np.pi * first.radius_m**2
-    inertia = 0.5 * mass * first.radius_m**2
-    mid = first.types == 2
-    top = first.types == 3
-    anchor = cell["ycm_bottom_0_m"] - cell["y_frozen_m"]
-    top_line_0 = cell["y_top_m"] - cell["y_frozen_m"]
-    ycm_top_0 = cell["ycm_top_0_m"] - cell["y_frozen_m"]
-
-    heights, thick = [], []
-    for fr in frames:
-        z = fr.height_m(mass, anchor)
-        heights.append(z)
-        thick.append(top_line_0 + np.average(z[top], weights=mass[top]) - ycm_top_0)
-    thick = np.asarray(thick)
-    edges = np.linspace(0.0, thick.mean(), n_bins + 1)
-
-    # Window-mean profile from all frames together, then fluctuations about it.
-    z_all = np.concatenate([z[mid] for z in heights])
-    vx_all = np.concatenate([fr.vx_m_s[mid] for fr in frames])
-    vy_all = np.concatenate([fr.vy_m_s[mid] for fr in frames])
-    m_all = np.tile(mass[mid], len(frames))
-    ux, uy, idx_all = stress.binned_mean_velocity(z_all, vx_all, vy_all, m_all, edges)
-    dvx, dvy = vx_all - ux[idx_all], vy_all - uy[idx_all]
-    nb = len(edges) - 1
-    count = np.bincount(idx_all, minlength=nb)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        var_u1 = np.bincount(idx_all, weights=dvx**2, minlength=nb) / count
-        var_u2 = np.bincount(idx_all, weights=dvy**2, minlength=nb) / count
-    centres = 0.5 * (edges[1:] + edges[:-1])
-    profile = pd.DataFrame({"x2_m": centres, "x2_over_H": centres / edges[-1], "u1_m_s": ux, "u2_m_s": uy,
-                            "var_u1_m2_s2": var_u1, "var_u2_m2_s2": var_u2, "n_samples": count})
-
-    z_lo, z_hi = window_layer_lines(frames, contacts, heights, thick)
-    area = L_x1 * (z_hi - z_lo)
-    rows = []
-    n_mid = int(mid.sum())
-    for k, fr in enumerate(frames):
-        z = heights[k]
-        if contacts is not None:
-            c = contacts[fr.step]
-            sig_c = stress.contact_stress(c, area, stress.contact_weights(c)) / h
-        else:
-            sig_c = np.full((2, 2), np.nan)  # from the time series instead (reduce_run)
-        sl = slice(k * n_mid, (k + 1) * n_mid)
-        sig_k = stress.kinetic_stress(mass[mid], dvx[sl], dvy[sl], area) / h
-        sig_r = stress.rotational_stress(inertia[mid], fr.omega_rad_s[mid], area) / h
-        rows.append({
-            "step": fr.step, "area_m2": area, "layer_height_m": z_hi - z_lo,
-            "p_c_Pa": stress.pressure(sig_c), "tau_c_Pa": stress.shear_stress(sig_c),
-            "sigma_c_11_Pa": sig_c[0, 0], "sigma_c_22_Pa": sig_c[1, 1],
-            "tau_c_antisym_Pa": 0.5 * (sig_c[0, 1] - sig_c[1, 0]),
-            "p_k_Pa": stress.pressure(sig_k), "tau_k_Pa": stress.shear_stress(sig_k),
-            "sigma_k_22_Pa": sig_k[1, 1], "p_rot_Pa": stress.pressure(sig_r),
-            "phi": float(np.sum(stress.disc_strip_area(z, fr.radius_m, z_lo, z_hi)) / area),
-            "gamma_dot_layer_per_s": stress.velocity_gradient(z[mid], fr.vx_m_s[mid], mass[mid]),
-            "drag_shear_Pa": drag_shear_stress(fr, z - z_lo, z_hi - z_lo, L_x1, cfg) if drag else 0.0,
-            "v_fluct_rms_m_s": float(np.sqrt(np.mean(dvx[sl] ** 2 + dvy[sl] ** 2))),
-        })
-    return pd.DataFrame(rows), profile
+    drag term [Pa]) and the window's velocity profile from its floe frames and contact frames
+    ({step: array} or None), through the sums the in-situ records hold (insitu.py)."""
+    sums, bins = insitu.frame_sums(frames, contacts, cell, cfg, n_bins)
+    return insitu.series_from_sums(sums, bins, cell, cfg, drag)
 
 
 def window_layer_lines(frames, contacts, heights, top_line_m) -> tuple[float, float]:
-    """Heights [m] of the layer's bottom and top lines over a window: the contact lines
-    weighted by force over all frames together (so the window-mean contact stress of a
-    layer in equilibrium has -sigma_22 = F_top / L_x1 exactly, frames with a lost contact
-    included); without contact frames, the frozen line and the top body's lower line."""
+    """Heights [m] of the layer's bottom and top lines over a window (insitu.window_lines) from
+    its floe heights and contact frames; without contact frames, the frozen line and the top
+    body's lower line."""
     if contacts is None:
         return 0.0, float(np.mean(top_line_m))
-    sums = {"bottom": [0.0, 0.0], "top": [0.0, 0.0]}
+    rows = []
     for fr, z in zip(frames, heights):
         c = contacts.get(fr.step)
         if c is None:
             raise ValueError(f"no contact frame at step {fr.step}")
         lines = stress.contact_line_heights(c, fr.ids, z)
-        for name, acc in sums.items():
-            force = lines[f"force_{name}_N"]
-            if force > 0:
-                acc[0] += force * lines[f"z_{name}_m"]
-                acc[1] += force
-    if sums["bottom"][1] <= 0 or sums["top"][1] <= 0:
-        raise ValueError("no contact between the sheared layer and the frozen bottom or the rigid top "
-                         "in a whole window: the layer has come apart")
-    return sums["bottom"][0] / sums["bottom"][1], sums["top"][0] / sums["top"][1]
+        rows.append({"F_bottom_N": lines["force_bottom_N"], "z_lo_m": np.nan_to_num(lines["z_bottom_m"]),
+                     "F_top_N": lines["force_top_N"], "z_hi_m": np.nan_to_num(lines["z_top_m"])})
+    return insitu.window_lines(pd.DataFrame(rows))
 
 
 def drag_shear_stress(frame, z_above_bottom_m, H_m: float, L_x1_m: float, cfg: dict) -> float:
     """What the drag takes off the layer-averaged shear stress in steady state [Pa] (< 0 for
     a flow along +x1): (D_top + sum_i D_i z_i / H) / (L_x1 h), D the x1 drag of the top body's
-    floes and of each layer floe i at height z_i above the bottom contact line. It follows from
-    d tau/dx2 = -b_1 integrated down from the top, where tau = (F_ext tan(theta) + D_top) / (L_x1 h)."""
-    oc = cfg["ocean"]
-    dx, _ = stress.drag_force(frame.radius_m, frame.vx_m_s, frame.vy_m_s, oc["density_kg_m3"],
-                              oc["drag_coefficient"], oc["velocity_m_s"])
-    mid, top = frame.types == 2, frame.types == 3
-    z = np.clip(z_above_bottom_m[mid], 0.0, H_m)
-    return float((dx[top].sum() + np.sum(dx[mid] * z) / H_m) / (L_x1_m * cfg["floe"]["thickness_m"]))
+    floes and of each layer floe i at height z_i above the bottom contact line (insitu.drag_sums).
+    It follows from d tau/dx2 = -b_1 integrated down from the top, where tau = (F_ext tan(theta) + D_top) / (L_x1 h)."""
+    return float(sum(insitu.drag_sums(frame, z_above_bottom_m, H_m, cfg)) / (L_x1_m * cfg["floe"]["thickness_m"]))
 
 
 def expected_shear_stress(pressure_Pa: float, theta_deg: float, drag_shear_Pa: float = 0.0) -> float:
@@ -328,25 +262,46 @@ def lengths_of(fsd_info: dict) -> dict:
     return {name: fsd_info.get(key) for name, key in fsd.INERTIAL_LENGTHS.items()}
 
 
-def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = "A"):
+SOURCES = ("in-situ", "frames")
+CONTACT_STRESS_SOURCES = {"in-situ": "in-situ contact sums", "frames": "contact frames",
+                          "stress/atom": "summed stress/atom time series"}
+
+
+def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = "A", source: str = "in-situ"):
     """Rows of steps.csv (one per theta step) and the velocity profiles of a run; ``version``
-    "B" takes the drag into the momentum balance of the steady-state test."""
+    "B" takes the drag into the momentum balance of the steady-state test. ``source``: the
+    in-situ records every run writes ("in-situ"), or the floe frames and, where written, the
+    contact frames ("frames": the run's config had output.floe_frames; without contact frames
+    the contact stress comes from the layer's summed stress/atom)."""
+    if source not in SOURCES:
+        raise ValueError(f"reduce_run: source = {source!r}, not one of {SOURCES}")
     shear_dir = Path(shear_dir)
     cell = dumps.read_cell(shear_dir / "cell.json")
     counts = dumps.wall_counts(cell)
     ts = dumps.read_timeseries(shear_dir / "timeseries.txt", counts.window_samples)
+    n_bins = cfg["reduce"]["profile_bins"]
     out, profiles = [], []
     for k in range(int(cell["n_theta"])):
-        frames = dumps.read_frames(shear_dir / f"frames_{k}.dump", counts.frames[k])
-        contact_file = shear_dir / f"contacts_{k}.dump"
-        contacts = dumps.read_contacts(contact_file, counts.frames[k]) if contact_file.exists() else None
-        series, profile = frame_series(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"], version == "B")
+        contacts = None
+        if source == "in-situ":
+            sums, bins = dumps.read_insitu_window(shear_dir, k, counts.frames[k])
+            stress_source = source
+        else:
+            frame_file, contact_file = shear_dir / f"frames_{k}.dump", shear_dir / f"contacts_{k}.dump"
+            if not frame_file.exists():
+                raise FileNotFoundError(f"{frame_file}: the run wrote no floe frames (set output.floe_frames: "
+                                        "true to write them, or reduce its in-situ records)")
+            frames = dumps.read_frames(frame_file, counts.frames[k])
+            contacts = dumps.read_contacts(contact_file, counts.frames[k]) if contact_file.exists() else None
+            sums, bins = insitu.frame_sums(frames, contacts, cell, cfg, n_bins)
+            stress_source = "frames" if contacts is not None else "stress/atom"
+        series, profile = insitu.series_from_sums(sums, bins, cell, cfg, version == "B")
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
-        # Contact stress: from the contact frames when written, else the layer's summed stress/atom.
-        cstress = series if contacts is not None else layer_stress_series(win, cell, cfg["floe"]["thickness_m"])
+        # Contact stress: from the contact sums, else the layer's summed stress/atom.
+        cstress = series if stress_source != "stress/atom" else layer_stress_series(win, cell, cfg["floe"]["thickness_m"])
         row = {"theta_index": k, **window_row(series, cstress, win, cell, cfg, lengths_of(fsd_info)),
-               "contact_stress_source": "contact frames" if contacts is not None else "summed stress/atom time series",
-               "control_volume": CONTROL_VOLUME[contacts is not None]}
+               "contact_stress_source": CONTACT_STRESS_SOURCES[stress_source],
+               "control_volume": CONTROL_VOLUME[stress_source != "stress/atom"]}
         out.append(row)
         profile.insert(0, "theta_deg", row["theta_deg"])
         profile.insert(0, "theta_index", k)

@@ -29,7 +29,9 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
         "frames_per_window": out["frames_per_window"],
         "timeseries_per_window": out["timeseries_per_window"],
         "thermo_per_step": out["thermo_per_step"],
+        "dump_frames": int(out["floe_frames"]),
         "dump_contacts": int(out["contact_frames"]),
+        "profile_bins": cfg["reduce"]["profile_bins"],
         "rho_w": oc["density_kg_m3"],
         "cdw": oc["drag_coefficient"],
         "ocean_ux": oc["velocity_m_s"][0],
@@ -38,9 +40,13 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
 
 
 def output_names(cfg: dict) -> list[str]:
+    """The run's files: the time series, the cell, each theta step's in-situ records
+    (floerheo/insitu.py) and, where the config asks for them, its floe and contact frames."""
     n = len(config.theta_steps_deg(cfg))
-    kinds = ("frames", "contacts") if cfg["output"]["contact_frames"] else ("frames",)
-    return ["timeseries.txt", "cell.json"] + [f"{kind}_{k}.dump" for k in range(n) for kind in kinds]
+    out = cfg["output"]
+    dumps = [kind for kind, wanted in (("frames", out["floe_frames"]), ("contacts", out["contact_frames"])) if wanted]
+    return (["timeseries.txt", "cell.json"] + [f"{kind}_{k}.txt" for k in range(n) for kind in ("insitu", "bins")]
+            + [f"{kind}_{k}.dump" for k in range(n) for kind in dumps])
 
 
 def run_shear(cfg: dict, group: config.RunGroup, floes_csv: str | Path, prepared_data: str | Path,

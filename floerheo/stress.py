@@ -62,16 +62,22 @@ def binned_mean_velocity(height_m, vx, vy, mass, edges_m):
     idx = np.clip(np.digitize(height_m, edges_m) - 1, 0, len(edges_m) - 2)
     nb = len(edges_m) - 1
     m = np.bincount(idx, weights=mass, minlength=nb)
-    ux = np.bincount(idx, weights=mass * vx, minlength=nb)
-    uy = np.bincount(idx, weights=mass * vy, minlength=nb)
+    ux, uy = profile_from_sums(m, np.bincount(idx, weights=mass * vx, minlength=nb),
+                               np.bincount(idx, weights=mass * vy, minlength=nb), 0.5 * (edges_m[1:] + edges_m[:-1]))
+    return ux, uy, idx
+
+
+def profile_from_sums(mass_kg, mvx, mvy, centres):
+    """Mean (u1, u2) per bin from the bins' sums of m, m v1, m v2; bins without floes take the
+    value interpolated between the filled ones (the nearest one beyond the last)."""
+    m = np.asarray(mass_kg, dtype=float)
     filled = m > 0
-    centres = 0.5 * (edges_m[1:] + edges_m[:-1])
-    ux = np.where(filled, ux / np.where(filled, m, 1), np.nan)
-    uy = np.where(filled, uy / np.where(filled, m, 1), np.nan)
+    ux = np.where(filled, np.asarray(mvx) / np.where(filled, m, 1), np.nan)
+    uy = np.where(filled, np.asarray(mvy) / np.where(filled, m, 1), np.nan)
     if filled.any() and not filled.all():
         ux = np.interp(centres, centres[filled], ux[filled])
         uy = np.interp(centres, centres[filled], uy[filled])
-    return ux, uy, idx
+    return ux, uy
 
 
 def contact_line_heights(contacts: np.ndarray, ids: np.ndarray, height_m: np.ndarray, layer_type: int = 2,
@@ -116,8 +122,14 @@ def disc_strip_area(y_centre_m, radius_m, y_low_m: float, y_high_m: float):
 def velocity_gradient(height_m, vx, mass) -> float:
     """Mass-weighted least-squares slope du1/dx2 of the floes' u1 against height [1/s]."""
     z, u, m = (np.asarray(a, dtype=float) for a in (height_m, vx, mass))
-    dz = z - np.average(z, weights=m)
-    return float(np.sum(m * dz * (u - np.average(u, weights=m))) / np.sum(m * dz**2))
+    return float(slope_from_sums(m.sum(), np.sum(m * z), np.sum(m * z * z), np.sum(m * u), np.sum(m * z * u)))
+
+
+def slope_from_sums(m, mz, mzz, mu, mzu):
+    """Mass-weighted least-squares slope du/dz from the sums of m, m z, m z^2, m u, m z u
+    (arrays: one slope each)."""
+    m, mz, mzz, mu, mzu = (np.asarray(a, dtype=float) for a in (m, mz, mzz, mu, mzu))
+    return (mzu - mz * mu / m) / (mzz - mz * mz / m)
 
 
 def drag_force(radius_m, vx, vy, rho_w: float, cdw: float, ocean_m_s=(0.0, 0.0)):

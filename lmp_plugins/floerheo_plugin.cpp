@@ -5,6 +5,7 @@
    ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
 #include "bond_floe_joint.h"
+#include "compute_floe_contact_sums.h"
 #include "fix_floe_drag.h"
 #include "fix_floe_remap_y.h"
 #include "pair_floe2d.h"
@@ -41,6 +42,11 @@ static Fix *floe_drag_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *floe_remap_y_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixFloeRemapY(lmp, argc, argv);
+}
+
+static Compute *floe_contact_sums_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeFloeContactSums(lmp, argc, argv);
 }
 
 static Pair *floe2d_creator(LAMMPS *lmp)
@@ -82,5 +88,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe/joint";
   plugin.info = "floerheo breakable Coulomb joint between frozen-together floes";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &floe_joint_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "floe/contact_sums";
+  plugin.info = "floerheo contact stress sums (both off-diagonals) and contact lines of the wall cell's layer";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_contact_sums_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -191,11 +191,11 @@ def test_truncated_cell_and_lees_edwards_outputs_are_refused(tmp_path):
 
 def test_reducers_refuse_truncated_runs(tmp_path, test_cfg):
     wall = _copy("wall", tmp_path)
-    steps, _ = reduce.reduce_run(wall, FSD_INFO, test_cfg)  # the intact run reduces
+    steps, _ = reduce.reduce_run(wall, FSD_INFO, test_cfg, source="frames")  # the intact run reduces
     assert len(steps) == 2 and (steps.n_frames == 4).all() and (steps.p_c_Pa > 0).all()
     _keep_lines(wall / "frames_1.dump", 3 * (9 + 81))
     with pytest.raises(TruncatedOutputError, match="frames_1.dump"):
-        reduce.reduce_run(wall, FSD_INFO, test_cfg)
+        reduce.reduce_run(wall, FSD_INFO, test_cfg, source="frames")
 
     le_cfg = copy.deepcopy(config.load(REPO / ".test" / "lees_edwards.yaml"))
     le_cfg["lees_edwards"]["inertial_numbers"] = [0.2]  # the reference run's single rate

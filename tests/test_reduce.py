@@ -439,7 +439,7 @@ FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 
 
 
 def test_reduce_run_takes_each_theta_steps_window(cfg):
-    steps, profiles = reduce.reduce_run(WALL, FSD_INFO, cfg)
+    steps, profiles = reduce.reduce_run(WALL, FSD_INFO, cfg, source="frames")
     ts = dumps.read_timeseries(WALL / "timeseries.txt")
     assert sorted(steps) == sorted(STEPS_COLUMNS + WALL_ONLY)
     assert steps.theta_index.tolist() == [0, 1] and (steps.n_frames == 4).all()
@@ -459,7 +459,7 @@ def test_reduce_run_takes_each_theta_steps_window(cfg):
 
 
 def test_reduce_run_of_version_b_takes_the_drag_into_the_balance(cfg):
-    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg, version="B")
+    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg, version="B", source="frames")
     assert (steps.drag_shear_Pa != 0).all()  # the ocean current of the test config drags the floes along
     assert_allclose(steps.tau_expected_Pa, 6000.0 * np.tan(np.radians(steps.theta_deg)) + steps.drag_shear_Pa)
 
@@ -469,7 +469,7 @@ def test_reduce_run_without_contact_frames_uses_the_summed_stress_atom(cfg, tmp_
     run = Path(shutil.copytree(WALL, tmp_path / "wall"))
     for f in run.glob("contacts_*.dump"):
         f.unlink()
-    steps, _ = reduce.reduce_run(run, FSD_INFO, cfg)
+    steps, _ = reduce.reduce_run(run, FSD_INFO, cfg, source="frames")
     assert (steps.contact_stress_source == "summed stress/atom time series").all()
     assert (steps.control_volume == reduce.CONTROL_VOLUME[False]).all()
     ts = dumps.read_timeseries(run / "timeseries.txt")
@@ -491,12 +491,12 @@ def test_reduce_run_counts_the_contact_frames_and_samples(cfg, tmp_path):
     run = Path(shutil.copytree(WALL, tmp_path / "wall"))
     _drop_last_frame(run / "contacts_1.dump")
     with pytest.raises(TruncatedOutputError, match="contacts_1.dump"):
-        reduce.reduce_run(run, FSD_INFO, cfg)
+        reduce.reduce_run(run, FSD_INFO, cfg, source="frames")
     run = Path(shutil.copytree(WALL, tmp_path / "wall2"))
     lines = (run / "timeseries.txt").read_text().splitlines(keepends=True)
     (run / "timeseries.txt").write_text("".join(lines[:-1]))
     with pytest.raises(TruncatedOutputError, match="timeseries.txt"):
-        reduce.reduce_run(run, FSD_INFO, cfg)
+        reduce.reduce_run(run, FSD_INFO, cfg, source="frames")
 
 
 # -- Thresholds and messages at their edges -------------------------------------------------------
@@ -594,7 +594,7 @@ def test_contact_inside_the_layer_adds_all_four_components(cfg):
 
 
 def test_reduce_run_with_contact_frames_uses_them(cfg):
-    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg)
+    steps, _ = reduce.reduce_run(WALL, FSD_INFO, cfg, source="frames")
     cell = dumps.read_cell(WALL / "cell.json")
     counts = dumps.wall_counts(cell)
     frames = dumps.read_frames(WALL / "frames_0.dump", counts.frames[0])

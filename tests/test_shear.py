@@ -96,7 +96,7 @@ def test_contact_stress_without_contact_frames_matches(sheared_run, prepared_pac
     for f in sheared_run.iterdir():
         if not f.name.startswith("contacts_"):
             (lean / f.name).symlink_to(f)
-    without, _ = reduce.reduce_run(lean, info, test_cfg)
+    without, _ = reduce.reduce_run(lean, info, test_cfg, source="frames")
     assert set(without.contact_stress_source) == {"summed stress/atom time series"}
     assert_allclose(without.p_c_Pa, with_contacts.p_c_Pa, rtol=0.05)
     assert_allclose(without.sigma_c_22_Pa, -6000.0, rtol=0.06)
@@ -110,7 +110,7 @@ def _one_step(directory, cfg, pack, version, theta_deg, spinup_s, window_s):
     variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version),
                                       pd.read_csv(pack / "floes.csv").r_m)
     variables.update(theta_start=theta_deg, n_theta=1, spinup_time=spinup_s, window_time=window_s)
-    names = ["timeseries.txt", "cell.json", "frames_0.dump", "contacts_0.dump"]
+    names = ["timeseries.txt", "cell.json", "insitu_0.txt", "bins_0.txt", "frames_0.dump", "contacts_0.dump"]
     run_deck(INPUTS_DIR / "shear_wall.lmp", {**variables, "data_in": "prepared.data"},
              {name: directory / name for name in names}, directory / "log.lammps",
              inputs={"prepared.data": pack / "prepared.data"})
