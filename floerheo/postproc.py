@@ -166,8 +166,9 @@ def profiles_figure(profiles: pd.DataFrame, group: pd.Series, windows: pd.DataFr
 
 def snapshot_figure(run: results.Run, window: int):
     """The last floe frame of a window, each floe a disc of its radius coloured by its speed;
-    frozen bottom and rigid top outlined. None for a run that keeps no floe frames (Lees-Edwards)."""
-    if run.counts.frames is None:
+    frozen bottom and rigid top outlined. None for a run that keeps no floe frames (Lees-Edwards,
+    or a wall run without output.floe_frames)."""
+    if not run.has_frames:
         return None
     snap = run.snapshot(window)
     fig, ax = plt.subplots(figsize=(7, 7))

@@ -229,8 +229,8 @@ class Run:
         ``in_window`` (True inside a steady-state averaging window, False in a spin-up).
 
         Wall mode: p^c and tau^c of the sheared layer from the summed stress/atom (as the
-        reduction takes them when a run writes no contact frames; with contact frames the table's
-        means are over the contact frames' control volume instead). Lees-Edwards: of the whole cell
+        frame-based reduction takes them from floe frames without contact frames; the table's
+        means are of the in-situ contact sums over the contact lines' control volume instead). Lees-Edwards: of the whole cell
         from the pair pressure tensor, P = sum r (x) f / V, sigma = -P / h (tau = sigma_21)."""
         ts = dumps.read_timeseries(self.path / "timeseries.txt", self.counts.window_samples)
         if self.shear_mode == "wall":
@@ -255,13 +255,22 @@ class Run:
                          "t_end_s": float(w.time_s.iloc[-1]), "n_samples": len(w)})
         return _with_units(pd.DataFrame(rows), self.path / "timeseries.txt")
 
+    @property
+    def has_frames(self) -> bool:
+        """Whether the run kept floe frames (wall mode with output.floe_frames: true)."""
+        return self.counts.frames is not None and (self.path / "frames_0.dump").is_file()
+
     def _frames_path(self, window: int) -> Path:
         if self.counts.frames is None:
             raise ResultsError(f"{self.path}: a {self.shear_mode} run writes no floe frames "
                                "(only the wall-driven deck dumps them)")
         if not 0 <= window < len(self.counts.frames):
             raise ResultsError(f"{self.path}: window {window} is outside 0..{len(self.counts.frames) - 1}")
-        return self.path / f"frames_{window}.dump"
+        path = self.path / f"frames_{window}.dump"
+        if not path.is_file():
+            raise ResultsError(f"{self.path}: the run kept no floe frames (its reduction read the in-situ "
+                               "records); set output.floe_frames: true and rerun it to keep them")
+        return path
 
     def frames(self, window: int) -> list[dumps.Frame]:
         """The floe frames of one window at full precision (floerheo.dumps.read_frames)."""
