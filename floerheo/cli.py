@@ -56,8 +56,7 @@ def _summary(cfg: dict, n_groups: int) -> None:
               f"(stiffness number {contact.stiffness_number(cfg, p):.3g}), dt = {cfg['numerics']['dt_safety']} t_c "
               f"= {dt:.4g} s for the smallest floes (r = {r_min:.4g} m)")
     longest = max(est.runs, key=lambda r: r.shear_steps)
-    frames = (f"; floe and contact frames up to ~{max(r.output_bytes for r in est.runs) / 1e9:.3g} GB a run"
-              if cfg["shear_mode"] == "wall" else "")
+    frames = f"; outputs up to ~{max(r.output_bytes for r in est.runs) / 1e6:.3g} MB a run"
     print(f"longest shear run: ~{longest.shear_steps:.3g} time steps ({longest.floe_set.label}, "
           f"p = {longest.pressure_Pa:g} Pa){frames}")
     for note in est.notes:

@@ -1,5 +1,5 @@
 """Plan before spending: per run group, the floes, time steps, core-hours, wall time and
-disk a config's shear runs will take, from the pre-flight draw of every floe set
+disk (floerheo/disk.py: the outputs the config asks for) a config's shear runs will take, from the pre-flight draw of every floe set
 (floerheo/preflight.py: the floe counts and dt its jobs will have) and a measured cost
 per floe and time step; groups whose shear job outlasts the SLURM profile's time limit
 are flagged: they reach the limit, and finish from their checkpoint when submitted again
@@ -51,8 +51,19 @@ class GroupPlan:
     shear_steps: float
     core_hours: float
     wall_hours: float  # at run.mpi_tasks ranks, scaling perfectly
-    frames_bytes: float
+    disk: dict  # bytes the shear run writes, by kind (floerheo.disk.run_bytes)
     submissions: int  # SLURM jobs of the profile's time limit it needs (1: fits)
+
+    @property
+    def disk_bytes(self) -> float:
+        return float(sum(self.disk.values()))
+
+
+def _written(cfg: dict) -> list[str]:
+    """What the config's shear runs write, in words."""
+    out = cfg["output"]
+    return (["time series, in-situ records"] + ["floe frames"] * bool(out["floe_frames"])
+            + ["contact frames"] * bool(out["contact_frames"]))
 
 
 def time_limit_minutes(profile: str | Path, rule: str) -> float | None:
@@ -83,7 +94,7 @@ def plan(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> list[GroupP
                 out.append(GroupPlan(
                     mode=mode, alpha=run.floe_set.alpha, beta_m=run.floe_set.beta_m, pressure_Pa=run.pressure_Pa,
                     version=version, n_floes=run.floe_set.n_floes, shear_steps=run.shear_steps, core_hours=core_h,
-                    wall_hours=wall_h, frames_bytes=run.output_bytes,
+                    wall_hours=wall_h, disk=run.disk,
                     submissions=max(1, math.ceil(wall_h * 60.0 / limit)) if limit else 1))
     return out
 
@@ -101,8 +112,8 @@ def level_totals(raw: dict, profile: str | Path | None = DEFAULT_PROFILE) -> lis
             lines.append(f"fidelity {level}: not valid ({str(exc).splitlines()[0]})")
             continue
         lines.append(f"fidelity {level}: {sum(g.core_hours for g in groups):.4g} core-hours, the longest run "
-                     f"{max(g.wall_hours for g in groups):.3g} h, {sum(g.frames_bytes for g in groups) / 1e9:.4g} GB "
-                     f"of frames, {sum(g.submissions > 1 for g in groups)} run(s) beyond the time limit")
+                     f"{max(g.wall_hours for g in groups):.3g} h, {sum(g.disk_bytes for g in groups) / 1e9:.4g} GB "
+                     f"on disk, {sum(g.submissions > 1 for g in groups)} run(s) beyond the time limit")
     return lines
 
 
@@ -114,7 +125,7 @@ def report(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> str:
              f"{NS_PER_FLOE_STEP_GRANULAR[-1][1]:g}-{NS_PER_FLOE_STEP_GRANULAR[0][1]:g} ns per floe-step "
              f"(granular; floe2d {FLOE2D_SPEEDUP:g}x faster; bench/throughput: good to about a factor of 2)",
              f"{'mode':<13}{'alpha':>6}{'beta_m':>8}{'p_Pa':>9}{'ver':>4}{'floes':>8}{'steps':>10}"
-             f"{'core_h':>10}{'wall_h':>9}{'frames_GB':>10}  note"]
+             f"{'core_h':>10}{'wall_h':>9}{'disk_MB':>10}  note"]
     for mode in config.shear_modes(cfg):
         limit = time_limit_minutes(profile, f"shear_{mode}") if profile else None
         for g in (g for g in groups if g.mode == mode):
@@ -122,11 +133,12 @@ def report(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> str:
                     if g.submissions > 1 else "")
             lines.append(f"{g.mode:<13}{g.alpha:>6g}{g.beta_m:>8g}{g.pressure_Pa:>9g}{g.version:>4}{g.n_floes:>8d}"
                          f"{g.shear_steps:>10.3g}{g.core_hours:>10.3g}{g.wall_hours:>9.3g}"
-                         f"{g.frames_bytes / 1e9:>10.3g}  {note}".rstrip())
+                         f"{g.disk_bytes / 1e6:>10.3g}  {note}".rstrip())
     over = [g for g in groups if g.submissions > 1]
     lines.append(f"total: {sum(g.core_hours for g in groups):.4g} core-hours, the longest run "
                  f"{max(g.wall_hours for g in groups):.3g} h at {ranks} rank(s), "
-                 f"{sum(g.frames_bytes for g in groups) / 1e9:.4g} GB of floe and contact frames")
+                 f"{sum(g.disk_bytes for g in groups) / 1e9:.4g} GB on disk (floerheo/disk.py: "
+                 f"{' and '.join(_written(cfg))})")
     if profile and time_limit_minutes(profile, "shear_wall") is not None:
         lines.append(f"{len(over)} run(s) beyond the time limit of {Path(profile)}"
                      + (": submit again after each limit (snakemake resumes them from their checkpoints)"

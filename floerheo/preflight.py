@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from . import config, contact, fsd  # config imports this module; used at call time only
+from . import config, contact, disk, fsd  # config imports this module; used at call time only
 
 # More floes than this in one set is beyond any run this workflow can carry (the published
 # sweep's largest set has ~32 000); the estimate S_tot / <floe area> is checked before drawing.
@@ -31,9 +31,7 @@ MIN_FLOES_PER_RANK = 10
 # Frames, time-series samples and log lines at least this many steps apart: the decks
 # round an interval up to whole steps, which lengthens a window by up to 1 / this.
 MIN_STEPS_PER_OUTPUT = 10
-# Floe and contact frames per run [bytes]; ~200 bytes per floe and frame (a 400-floe
-# cell writing 1e5 frames wrote 7.7 GB).
-BYTES_PER_FLOE_FRAME = 200.0
+# What one shear run may write [bytes] (floerheo/disk.py predicts it).
 MAX_OUTPUT_BYTES_PER_RUN = 1e11
 
 
@@ -83,7 +81,8 @@ class Run:
     dt_s: float
     shear_steps: float
     prepare_steps: float
-    output_bytes: float
+    output_bytes: float  # everything the shear run writes [bytes]
+    disk: dict = field(default_factory=dict)  # the same by kind (floerheo.disk.run_bytes)
 
 
 @dataclass
@@ -168,26 +167,37 @@ def _output_problem(field_name: str, value: int, steps: float, what: str) -> lis
              f"lengthen the window to fit and write a frame or sample every few steps)")]
 
 
+def _windows(cfg: dict, s: FloeSet, p: float, dt: float) -> list[tuple[float, float]]:
+    """(spin-up, window) time steps of each theta step or target rate of the run at ``p``."""
+    if cfg["shear_mode"] == "lees_edwards":
+        from . import lees_edwards  # imported here: it imports config, which imports this module
+
+        le = cfg["lees_edwards"]
+        tau_p = lees_edwards.pressure_time_s(cfg, p, s.d_a_m)
+        out = []
+        for inertial in le["inertial_numbers"]:
+            # Rates from the sample's d_a: the inertial length the run uses differs by tens of
+            # per cent, well inside the margins of these checks.
+            rate = inertial * np.sqrt(p / cfg["floe"]["density_kg_m3"]) / s.d_a_m  # gamma_dot [1/s]
+            # The spin-up lasts at least spinup_feedback_times loop times, as the deck runs it.
+            out.append((np.ceil(float(lees_edwards.spinup_s(cfg, rate, tau_p)) / dt), le["window_strain"] / rate / dt))
+        return out
+    sh = cfg["shear"]
+    return [(np.ceil(sh["spinup_s"] / dt), sh["window_s"] / dt)] * len(config.theta_steps_deg(cfg))
+
+
 def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> tuple[float, float, str]:
     """(time steps of the run, floe frames written, what sets the steps) and the output
     problems of the run at ``p``."""
     out = cfg["output"]
     where = f"{s.label}, p = {p:g} Pa, {_time_step_words(cfg, s, p, dt)}"
     if cfg["shear_mode"] == "lees_edwards":
-        # Rates from the sample's d_a: the inertial length the run uses differs by tens of
-        # per cent, well inside the margins of these checks.
         from . import lees_edwards  # imported here: it imports config, which imports this module
 
         le = cfg["lees_edwards"]
         tau_p = lees_edwards.pressure_time_s(cfg, p, s.d_a_m)
-        total, fewest = 0.0, np.inf
-        for inertial in le["inertial_numbers"]:
-            rate = inertial * np.sqrt(p / cfg["floe"]["density_kg_m3"]) / s.d_a_m  # gamma_dot [1/s]
-            # The spin-up lasts at least spinup_feedback_times loop times, as the deck runs it.
-            spinup = np.ceil(float(lees_edwards.spinup_s(cfg, rate, tau_p)) / dt)
-            window = le["window_strain"] / rate / dt
-            total += spinup + window
-            fewest = min(fewest, window)
+        windows = _windows(cfg, s, p, dt)
+        total, fewest = sum(a + b for a, b in windows), min(b for _, b in windows)
         problems += _output_problem("output.timeseries_per_window", out["timeseries_per_window"], fewest,
                                     f"the shortest window ({where})")
         problems += _output_problem("output.thermo_per_step", out["thermo_per_step"], fewest,
@@ -212,7 +222,7 @@ def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> 
 def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
     """Cost of the run at ``p``; its problems are appended to ``problems`` as (check, message)."""
     dt = contact.time_step_s(cfg, s.r_min_m, p)
-    shear_steps, frames, length = _shear_steps(cfg, s, p, dt, problems)
+    shear_steps, _, length = _shear_steps(cfg, s, p, dt, problems)
     prep = cfg["preparation"]
     dt_prepare = contact.time_step_s(cfg, s.r_min_m)  # prepared at the sweep's smallest pressure
     prepare_steps = (np.ceil(prep["compress_time_s"] / dt_prepare)
@@ -228,16 +238,19 @@ def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
                         f"{_time_step_words(cfg, s, min(cfg['sweep']['pressure_Pa']), dt_prepare)} "
                         f"(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more than "
                         f"{MAX_STEPS_PER_RUN:g}: shorten them"))
-    output_bytes = frames * s.n_floes * BYTES_PER_FLOE_FRAME
+    written = disk.run_bytes(cfg, s.n_floes, _windows(cfg, s, p, dt))
+    output_bytes = sum(written.values())
     if output_bytes > MAX_OUTPUT_BYTES_PER_RUN:
-        problems.append(("output bytes", f"shear run of {where}: ~{output_bytes / 1e9:.3g} GB of floe and contact "
-                         f"frames, more than {MAX_OUTPUT_BYTES_PER_RUN / 1e9:g} GB: lower output.frames_per_window"))
+        problems.append(("output bytes", f"shear run of {where}: ~{output_bytes / 1e9:.3g} GB of outputs, more than "
+                         f"{MAX_OUTPUT_BYTES_PER_RUN / 1e9:g} GB: lower output.frames_per_window"
+                         + (" or turn off output.floe_frames, output.contact_frames"
+                            if written["floe_frames"] + written["contact_frames"] else "")))
     if "B" in cfg["sweep"]["version"] and contact.drag_rate_per_s(cfg, p) * dt > contact.DRAG_RATE_DT_MAX:
         problems.append(("drag", f"version B at {where}: the ocean drag relaxes a floe's velocity in "
                         f"{1 / contact.drag_rate_per_s(cfg, p):.3g} s, under {1 / contact.DRAG_RATE_DT_MAX:g} time "
                         f"steps of {dt:.3g} s (unstable): lower ocean.drag_coefficient, ocean.density_kg_m3 or "
                         f"ocean.velocity_m_s"))
-    return Run(s, p, dt, shear_steps, prepare_steps, output_bytes)
+    return Run(s, p, dt, shear_steps, prepare_steps, output_bytes, written)
 
 
 def assess(cfg: dict) -> Assessment:

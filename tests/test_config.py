@@ -8,7 +8,7 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from floerheo import config, contact, preflight
+from floerheo import config, contact, disk, preflight
 
 from .conftest import REPO
 
@@ -418,7 +418,8 @@ def test_whole_message_of_a_refused_config(raw_default_cfg):
 
 def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
     """Steps: 12 theta steps of ceil(spin-up / dt) + window / dt; preparation: ceil(compress / dt')
-    + relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; frames x floes x 200 B."""
+    + relax_max_chunks ceil(chunk / dt') at the sweep's smallest pressure; disk as floerheo.disk
+    predicts it for the run's windows (tests/test_disk.py)."""
     cfg = config.validate(copy.deepcopy(raw_default_cfg))
     s = _floe_set(n_floes=1000, r_min_m=1.0)
     problems = []
@@ -428,14 +429,15 @@ def test_cost_of_a_wall_run_in_closed_form(raw_default_cfg):
     assert run.shear_steps == 12 * (np.ceil(100.0 / dt) + 300.0 / dt)
     dt_p = contact.time_step_s(cfg, 1.0)
     assert run.prepare_steps == np.ceil(100 / dt_p) + 50 * np.ceil(20.0 / dt_p)
-    assert run.output_bytes == 12 * 30 * 1000 * 200.0
+    assert run.disk == disk.run_bytes(cfg, 1000, [(np.ceil(100.0 / dt), 300.0 / dt)] * 12)
+    assert run.output_bytes == sum(run.disk.values())
 
 
 def test_refused_runs_say_why(raw_default_cfg):
     cfg = copy.deepcopy(config.validate(copy.deepcopy(raw_default_cfg)))
     cfg["shear"]["window_s"] = 1.0e9
     cfg["preparation"]["compress_time_s"] = 1.0e9
-    cfg["output"]["frames_per_window"] = 1.0e6
+    cfg["output"]["frames_per_window"] = 1.0e7
     cfg["ocean"]["drag_coefficient"] = 1.0e3
     problems = []
     preflight._run_problems(cfg, _floe_set(n_floes=1000, r_min_m=1.0), 6000.0, problems)
@@ -449,8 +451,10 @@ def test_refused_runs_say_why(raw_default_cfg):
     assert msg["prepare steps"].startswith(f"preparation of {label}: up to ~")
     assert msg["prepare steps"].endswith("(preparation.compress_time_s + relax_max_chunks x relax_chunk_s), more "
                                          "than 1e+10: shorten them")
-    assert msg["output bytes"] == (f"shear run of {label}, p = 6000 Pa: ~{12 * 1e6 * 1000 * 200 / 1e9:.3g} GB of "
-                                   "floe and contact frames, more than 100 GB: lower output.frames_per_window")
+    written = disk.run_bytes(cfg, 1000, preflight._windows(cfg, _floe_set(n_floes=1000, r_min_m=1.0), 6000.0,
+                                                          contact.time_step_s(cfg, 1.0, 6000.0)))
+    assert msg["output bytes"] == (f"shear run of {label}, p = 6000 Pa: ~{sum(written.values()) / 1e9:.3g} GB of "
+                                   "outputs, more than 100 GB: lower output.frames_per_window")
     assert msg["drag"].startswith(f"version B at {label}, p = 6000 Pa: the ocean drag relaxes a floe's velocity in ")
     assert msg["drag"].endswith("(unstable): lower ocean.drag_coefficient, ocean.density_kg_m3 or ocean.velocity_m_s")
     assert "under 10 time steps of" in msg["drag"]

@@ -32,7 +32,7 @@ def test_core_hours_wall_time_and_disk_in_closed_form():
         ns = 93.3  # the smallest measured pack's cost, below it
         assert_allclose(g.core_hours, run.shear_steps * run.floe_set.n_floes * ns * 1e-9 / 3600, rtol=1e-12)
         assert_allclose(g.wall_hours, g.core_hours / 2, rtol=1e-12)  # two ranks
-        assert g.frames_bytes == run.output_bytes and g.submissions == 1
+        assert g.disk == run.disk and g.disk_bytes == run.output_bytes and g.submissions == 1
 
 
 def test_groups_beyond_the_time_limit_need_resubmission(tmp_path):
