@@ -108,7 +108,7 @@ def test_killed_mid_step_resumes_from_the_end_of_the_last_finished_step(tmp_path
     assert "floerheo: theta step 0:" in first and f"read_restart checkpoint-{step}.restart" in second
     assert "floerheo: theta step 0:" not in second and "floerheo: theta step 1:" in second
     # The finished step is kept byte for byte.
-    for name in ("frames_0.dump", "contacts_0.dump", "cell.json"):
+    for name in ("insitu_0.txt", "bins_0.txt", "frames_0.dump", "contacts_0.dump", "cell.json"):
         assert (out / name).read_bytes() == (sheared_run / name).read_bytes(), name
     assert _rows(out / "timeseries.txt", 0) == _rows(sheared_run / "timeseries.txt", 0)
     # The resumed steps: the same samples and frames; the history and contact lists come back
@@ -147,6 +147,9 @@ def test_sigterm_mid_window_resumes_from_a_wall_time_checkpoint(tmp_path, sheare
     for k in range(3):
         frames = dumps.read_frames(out / f"frames_{k}.dump")
         assert [f.step for f in frames] == [f.step for f in dumps.read_frames(sheared_run / f"frames_{k}.dump")]
+        # The in-situ records too: cut back at the restart, continued on the same frame steps.
+        record, _ = dumps.read_insitu_window(out, k, len(frames))
+        assert record.step.tolist() == [f.step for f in frames]
     _assert_same_statistics(out, sheared_run, prepared_pack, test_cfg)
 
 

@@ -23,10 +23,13 @@ ISSUE_MUTANTS = [
     ("gamma_dot halved", "gamma_dot = v_top.mean() / L_x2.mean()", "gamma_dot = v_top.mean() / (2 * L_x2.mean())"),
     ("quasi-static flag inverted", '"quasi_static": bool(v_top.var(ddof=1) > v_top.mean() ** 2)',
      '"quasi_static": bool(not v_top.var(ddof=1) > v_top.mean() ** 2)'),
-    ("phi 10 % too large", '"phi": float(np.sum(stress.disc_strip_area(z, fr.radius_m, z_lo, z_hi)) / area)',
-     '"phi": float(1.1 * np.sum(stress.disc_strip_area(z, fr.radius_m, z_lo, z_hi)) / area)'),
+    ("phi 10 % too large", '"phi": sums.strip_area_m2.to_numpy() / (L_x1 * strip_h),',
+     '"phi": 1.1 * sums.strip_area_m2.to_numpy() / (L_x1 * strip_h),'),
     ("mu scaled by 1.1", '"mu": float(tau_c.mean() / p_mean)', '"mu": float(1.1 * tau_c.mean() / p_mean)'),
 ]
+# The module of each reviewed mutant that is not in floerheo/reduce.py (the per-frame series
+# moved to insitu.py, shared by the in-situ and the frame-based reduction).
+MUTANT_MODULE = {"phi 10 % too large": "insitu.py"}
 
 
 def _copy_checkout(dest: Path) -> Path:
@@ -53,7 +56,7 @@ def checkout_copy(tmp_path_factory):
 
 @pytest.mark.parametrize("what,original,mutant", ISSUE_MUTANTS, ids=[m[0] for m in ISSUE_MUTANTS])
 def test_the_reviewed_mutants_fail_the_reduction_tests(checkout_copy, what, original, mutant):
-    path = checkout_copy / "floerheo" / "reduce.py"
+    path = checkout_copy / "floerheo" / MUTANT_MODULE.get(what, "reduce.py")
     source = path.read_text()
     assert source.count(original) == 1, f"the line of '{what}' changed: update ISSUE_MUTANTS"
     path.write_text(source.replace(original, mutant))

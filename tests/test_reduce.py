@@ -113,6 +113,18 @@ def test_frame_series_of_the_column_pack(cfg):
     assert_allclose(series.drag_shear_Pa, 0.0)
 
 
+def test_a_frame_without_a_bottom_contact_takes_the_frozen_line_for_its_phi(cfg):
+    """phi of each frame is the floe area between that frame's contact lines over the strip's
+    area; frame 10 has only the contacts with the top (line at 28.5/8 m), so its strip starts at
+    the frozen line (0). The window's control volume weighs each frame's lines by their force."""
+    top_only = contacts()[[1, 3]]
+    series, _ = reduce.frame_series([frame(0), frame(10)], {0: contacts(), 10: top_only}, CELL, cfg, 12)
+    for k, lo in enumerate([9.5 / 8, 0.0]):
+        area = np.sum(stress.disc_strip_area(Y, RADII, lo, 28.5 / 8))
+        assert_allclose(series.phi[k], area / (CELL["L_x1_m"] * (28.5 / 8 - lo)), rtol=1e-12)
+    assert_allclose(series.layer_height_m, 28.5 / 8 - 9.5 / 8)  # the bottom line of frame 0 only
+
+
 def test_drag_term_of_version_b(cfg):
     """(D_top + sum_i D_i z_i / H) / (L_x1 h), D = -pi r^2 rho_w C_dw |u| u."""
     lo, hi = 9.5 / 8, 28.5 / 8
