@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from . import stress
-from .dumps import BIN_COLUMNS, RECORD_COLUMNS  # noqa: F401 (the records' columns)
+from .dumps import BIN_COLUMNS
 
 _B = {name: k for k, name in enumerate(BIN_COLUMNS)}
 

@@ -54,6 +54,21 @@ def test_in_situ_and_frame_based_reductions_agree(version, sheared_run, drag_run
     assert (steps.drag_shear_Pa != 0).all() if version == "B" else (steps.drag_shear_Pa == 0).all()
 
 
+@pytest.mark.mpi
+def test_two_ranks_sum_every_contact_once(tmp_path, prepared_pack, test_cfg):
+    """Under mpiexec -n 2 the plugin's sums are reduced over the ranks (each contact counted once,
+    on the rank owning its floe i): the in-situ rows agree with the frames' as on one rank."""
+    group = config.RunGroup(1.5, 10.0, 6000.0, "B")
+    shear.run_shear(test_cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", tmp_path,
+                    tmp_path / "log.lammps", mpi_tasks=2)
+    assert "on 2 procs" in (tmp_path / "log.lammps").read_text()
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    steps, profiles = reduce.reduce_run(tmp_path, info, test_cfg, "B")
+    ref_steps, ref_profiles = reduce.reduce_run(tmp_path, info, test_cfg, "B", source="frames")
+    _assert_same_tables(steps, ref_steps, skip=("contact_stress_source",))
+    _assert_same_tables(profiles, ref_profiles)
+
+
 def test_records_are_sums_of_the_frames(sheared_run, test_cfg):
     """Record by record: LAMMPS's sums (plugin compute floe/contact_sums, the deck's reduce and
     reduce/chunk computes) against the same sums of the frames written on those steps."""
