@@ -35,8 +35,8 @@ def test_the_config_picks_the_mode(test_cfg):
 def test_wall_run_writes_exactly_its_output_names(sheared_run, test_cfg):
     written = {p.name for p in sheared_run.iterdir() if p.name != "log.lammps"}
     assert written == set(shear_modes.WALL.output_names(test_cfg))
-    # 3 theta steps with frames and contact frames, the time series and the cell.
-    assert len(written) == 2 + 2 * 3
+    # 3 theta steps with in-situ records (2 files), frames and contact frames, the time series and the cell.
+    assert len(written) == 2 + 4 * 3
 
 
 def test_wall_reduction_rows_carry_the_run_and_its_protocol(sheared_run, prepared_pack, test_cfg):
