@@ -8,8 +8,10 @@ them, a floe-frame row per floe and the contact frames (about one contact row pe
 bytes per floe). Lees-Edwards: a profile of 10 x2 bins per sample of each window. The sizes per
 record were measured on real runs (bench/disk/README.md, with the command that made them); text
 records of %.17g (in-situ) or %.10g (frames) numbers vary a few per cent with their values, and the
-contact frames with the contacts per floe, so the prediction is good to about 5 % for the default
-outputs and 25 % for the contact frames (tests/test_disk.py).
+frames with the flow (zeros print short) and the contacts per floe, so the prediction is good to
+about 5 % for the default outputs (3 % measured on a published floe set at the published record
+counts) and to tens of per cent for the frames (measured 22 % and a factor 2 above that same run's
+floe and contact frames).
 """
 
 from __future__ import annotations
@@ -22,9 +24,12 @@ RECORD_BYTES = {
     "bin block header": 10.0,         # bins_<k>.txt, "step rows" per frame
     "records headers": 600.0,         # insitu_<k>.txt and bins_<k>.txt comment lines, per window
     "wall time-series row": 112.0,    # timeseries.txt of the wall deck
-    "floe frame row": 85.6,           # frames_<k>.dump, per floe and frame (output.floe_frames)
+    # frames_<k>.dump, per floe and frame (output.floe_frames): 85-87 B on flowing packs, 67 B on a
+    # pack mostly at rest (zeros print short).
+    "floe frame row": 85.6,
     # contacts_<k>.dump, per floe and frame (output.contact_frames): contacts per floe vary with
-    # the pack (measured 50 B on a demo pack at k_n = E h, 68 B on the softer, denser test pack).
+    # the pack (measured 50 B on a demo pack at k_n = E h, 68 B on the softer, denser test pack,
+    # 26 B on a published floe set prepared below its target concentration).
     "contact frames per floe": 55.0,
     "frame header": 230.0,            # a dump frame's ITEM lines
     "Lees-Edwards time-series row": 155.0,

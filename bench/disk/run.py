@@ -31,9 +31,18 @@ from floerheo import config, disk, lees_edwards, plan, shear  # noqa: E402
 WORK = HERE / "work"
 RESULTS = HERE / "results.json"
 ALL_FRAMES = {"floe_frames": True, "contact_frames": True}
-# (case, config file or None for config/config.yaml, shear mode, alpha, beta_m): the demo's largest floe set.
-CASES = [("demo wall", None, "wall", 1.8, 20.0), ("demo lees_edwards", None, "lees_edwards", 1.8, 20.0),
-         ("test-config wall", REPO / ".test" / "config.yaml", "wall", 1.5, 10.0)]
+# A published floe set at the published sweep's record counts (17 theta steps of 40 frames and 400
+# samples, 12 profile bins), run short: windows of 9000 time steps, the contact softened 1000x so
+# that its preparation takes a minute (what the records hold does not depend on either).
+PAPER_COUNTS = {"sweep": {"alpha": [1.0], "beta_m": [100], "pressure_Pa": [600], "version": ["A"]},
+                "numerics": {"stiffness_scale": 1e-3}, "run": {"mpi_tasks": 1},
+                "shear": {"spinup_s": 5.0, "window_s": 10.0}}
+# (case, config file or None for config/config.yaml, shear mode, alpha, beta_m, overrides): the demo's
+# largest floe set, the test config's, and a published one.
+CASES = [("demo wall", None, "wall", 1.8, 20.0, {}), ("demo lees_edwards", None, "lees_edwards", 1.8, 20.0, {}),
+         ("test-config wall", REPO / ".test" / "config.yaml", "wall", 1.5, 10.0, {}),
+         ("herman2022 floe set (alpha 1, beta 100 m), its record counts", REPO / "config" / "herman2022.yaml",
+          "wall", 1.0, 100.0, PAPER_COUNTS)]
 KINDS = {"timeseries.txt": "timeseries", "cell.json": "cell", "log.lammps": "log", "insitu_": "records",
          "bins_": "records", "frames_": "floe_frames", "contacts_": "contact_frames", "profile_": "records",
          "window_means.txt": "records"}
@@ -45,15 +54,18 @@ def _kind(name: str) -> str:
     return next(kind for prefix, kind in KINDS.items() if name.startswith(prefix))
 
 
-def _with_frames(path: Path | None) -> dict:
-    """The validated config (config/config.yaml when None) with every output on."""
+def _with_frames(path: Path | None, overrides: dict | None = None) -> dict:
+    """The validated config (config/config.yaml when None), sections updated by ``overrides``,
+    with every output on."""
     raw = copy.deepcopy(yaml.safe_load(path.read_text()) if path else default_raw())
+    for section, values in (overrides or {}).items():
+        raw[section] = {**raw.get(section, {}), **values}
     raw["output"] = {**raw.get("output", {}), **ALL_FRAMES}
     return config.validate(raw)
 
 
-def measure(case: str, path: Path | None, mode: str, alpha: float, beta_m: float) -> dict:
-    full = _with_frames(path)
+def measure(case: str, path: Path | None, mode: str, alpha: float, beta_m: float, overrides: dict) -> dict:
+    full = _with_frames(path, overrides)
     cfg = config.for_mode(full, mode)
     pack = prepared(cfg, alpha, beta_m, WORK / case.replace(" ", "_") / "pack")
     out = WORK / case.replace(" ", "_") / "run"
@@ -70,9 +82,9 @@ def measure(case: str, path: Path | None, mode: str, alpha: float, beta_m: float
             "bytes": sizes}
 
 
-def predicted(path: Path | None, mode: str, alpha: float, beta_m: float, pressure_Pa: float):
+def predicted(path: Path | None, mode: str, alpha: float, beta_m: float, pressure_Pa: float, overrides: dict):
     """floerheo plan's group of a measured case (every output on): its floes and disk by kind."""
-    g = next(g for g in plan.plan(_with_frames(path), None)
+    g = next(g for g in plan.plan(_with_frames(path, overrides), None)
              if (g.mode, g.alpha, g.beta_m, g.pressure_Pa, g.version) == (mode, alpha, beta_m, pressure_Pa, "A"))
     return g.n_floes, g.disk
 
@@ -113,16 +125,23 @@ def main() -> None:
              "finishes; the prepared pack is shared by the run groups of a floe set and not counted. "
              "*predicted*: floerheo/disk.py (what `floerheo plan` prints), whose per-record sizes were "
              "measured on these runs: each record's size on the demo cases, the log's share per window from "
-             "the two wall runs, the contact frames' size per floe between the two packs' (50 B on the demo "
+             "the two wall runs, the contact frames' size per floe between the two wall packs' (50 B on the demo "
              "pack, 68 B on the softer, denser test pack); tests/test_disk.py holds the prediction to a fresh "
-             "test-config run (5 %, contact frames 25 %). The Lees-Edwards deck wrote no frames before either: "
+             "test-config run (5 %, contact frames 25 %). The frames' sizes depend on the pack's state: on the "
+             "herman2022 floe set below, mostly at rest and prepared below its target concentration, a floe row "
+             "takes 67 B and the contact frames 26 B per floe, so *predicted before* overestimates its frames "
+             "1.5x; the default outputs are predicted to 3 %. The Lees-Edwards deck wrote no frames before either: "
              "its reduction was in situ already (pressure tensor, kinetic stress about the imposed profile, "
-             "rotational energy, phi, profiles), so its before and after are the same files.", "",
+             "rotational energy, phi, profiles), so its before and after are the same files. The herman2022 case is a published floe set "
+             "run with the published sweep's record counts (17 theta steps, 40 frames and 400 samples per window, "
+             "spin-up half a window, 12 bins) but windows of 9000 time steps and the contact softened 1000x (only "
+             "the steps between records change): the measured size of a paper-size group's default outputs, "
+             "which do not grow with the floes.", "",
              "| case | floes | before [MB] | after [MB] | predicted before [MB] | predicted after [MB] | "
              "records | time series | log | floe frames | contact frames |", "| --- | " + "--- | " * 10]
-    for case, path, *_ in CASES:
+    for case, path, *_, overrides in CASES:
         r = done[case]
-        n_floes, p = predicted(path, r["mode"], r["alpha"], r["beta_m"], r["pressure_Pa"])
+        n_floes, p = predicted(path, r["mode"], r["alpha"], r["beta_m"], r["pressure_Pa"], overrides)
         r.update(n_floes=n_floes, predicted=p)
         b = r["bytes"]
         before = AFTER if r["mode"] == "lees_edwards" else BEFORE  # its outputs are unchanged
@@ -135,7 +154,10 @@ def main() -> None:
                  f"{paper['pressure_Pa']:g} Pa | {paper['n_floes']} | - | - | {_mb(sum(p[k] for k in BEFORE))} | "
                  f"{_mb(paper['default_bytes'])} | " + " | ".join(_mb(p[k]) for k in
                  ("records", "timeseries", "log", "floe_frames", "contact_frames")) + " |")
-    lines += ["", f"The published sweep (`config/herman2022.yaml`, {paper['n_runs']} shear runs), predicted: {paper['sweep_before_GB']:.4g} GB before, {paper['sweep_after_GB']:.3g} GB "
+    measured = done[CASES[-1][0]]["bytes"]
+    lines += ["", f"Measured with the published record counts: {_mb(sum(measured.get(k, 0) for k in AFTER))} MB "
+              f"with the default outputs. The published sweep (`config/herman2022.yaml`, {paper['n_runs']} shear "
+              f"runs), predicted: {paper['sweep_before_GB']:.4g} GB before, {paper['sweep_after_GB']:.3g} GB "
               f"after; its largest group with the default outputs {paper['largest_after_MB']:.3g} MB "
               f"(acceptance: <= 20 MB). The records' size does not grow with the floes (a row of sums per frame, "
               f"a row per x2 bin and frame); the frames' grows with floes x frames.", "",
