@@ -15,8 +15,8 @@ Definitions (heights z above the frozen line [m]; layer floes: type 2):
     frozen bottom and with the rigid top (stress.contact_line_heights), the frozen line and the top
     body's lower line where the frame has no such contact; the window's control volume
     V = L_x1 (Z_hi - Z_lo) takes the lines weighted by force over all its frames (for the contact
-    and kinetic stress), each frame's phi and drag term its own lines (so both are sums of that
-    frame's floes);
+    and kinetic stress), each frame's phi and drag term its own lines (LAMMPS sums them on the
+    frame's step, when the window's lines are not known yet);
   - velocity profile: mass-weighted mean (u1, u2) in ``reduce.profile_bins`` bins of the reduced
     height xi = z / thick of each frame (floes outside 0..1 in the first or last bin), over the
     window's frames; kinetic stress and the fluctuation speed about it.

@@ -14,7 +14,7 @@ One loader for the figures, the notebooks in ``postproc/`` and the benchmarks::
     run.cell                     # cell.json: geometry [m], forces [N], step counts
     run.timeseries               # fix print series plus p^c, tau^c [Pa] and the window flag
     run.windows                  # one row per theta step or rate: its steady-state window [s]
-    run.frames(0)                # floe frames of window 0 (floerheo.dumps.Frame), wall mode
+    run.frames(0)                # floe frames of window 0 (floerheo.dumps.Frame), wall mode with output.floe_frames
     run.universe(0)              # the same frames as an MDAnalysis Universe
 
 Every file is read through the checked readers of :mod:`floerheo.dumps`: a file cut short is
