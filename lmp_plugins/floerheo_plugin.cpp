@@ -5,6 +5,7 @@
    ("Writing plugins"); the version string comes from the wheel (CMakeLists.txt). */
 
 #include "bond_floe_joint.h"
+#include "compute_floe_contact_sums.h"
 #include "compute_floe_overlap.h"
 #include "fix_floe_drag.h"
 #include "fix_floe_remap_y.h"
@@ -47,6 +48,11 @@ static Fix *floe_remap_y_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *floe_overlap_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeFloeOverlap(lmp, argc, argv);
+}
+
+static Compute *floe_contact_sums_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeFloeContactSums(lmp, argc, argv);
 }
 
 static Pair *floe2d_creator(LAMMPS *lmp)
@@ -94,5 +100,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe/overlap";
   plugin.info = "floerheo largest contact overlap per smaller radius and per pair allowance (blow-up guard)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_overlap_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "floe/contact_sums";
+  plugin.info = "floerheo contact stress sums (both off-diagonals) and contact lines of the wall cell's layer";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_contact_sums_creator;
   (*register_plugin)(&plugin, lmp);
 }
