@@ -2,14 +2,20 @@
 (spec section 7).
 
 Which rows of ``rheology.csv`` a fit uses is decided in one place, :func:`select_points`.
-Points are weighted by their block-averaged standard errors; the covariance is scaled by
-the reduced chi-square (reported as ``reduced_chi2``), so scatter beyond the error bars
-widens the band instead of being hidden. A fit's ``status`` is ``ok`` only when the model
+Points are weighted by their block-averaged standard errors. The covariance is that of
+the stated errors (absolute sigma) scaled by max(1, reduced chi2) (``covariance_scale_factor``):
+scatter beyond the error bars widens the band instead of being hidden, and scatter below them
+never narrows it (a reduced chi-square below 1 on a few points is as likely chance as
+overstated errors, so the error bars the data gave are kept). A fit's ``status`` is ``ok`` only when the model
 describes the points within their errors (goodness of fit: the chi-square's p-value, the
 chance of a worse fit were the model right, is at least ``fit.min_p_value``) and every
 parameter is constrained (:func:`_problems`); otherwise it says what is wrong ("poor fit: ...",
 "not constrained: ...") and the JSON still holds the numbers. Parameters beyond the range
-of the measured points are listed in ``extrapolated``."""
+of the measured points are listed in ``extrapolated``. A law holds over the I range of the
+points it was fitted to (``I_range_used``) only: ``valid_for`` says so, and the figures draw it
+there only. ``pooled`` counts the shear modes and drag models (:func:`drag_model`) among the
+points; ``by_mode`` refits each shear mode alone and ``mode_comparison`` compares the two
+modes' laws where their I ranges overlap."""
 
 from __future__ import annotations
 
@@ -26,6 +32,35 @@ MAX_RELATIVE_SE = 0.5
 # The default of fit.min_p_value (config schema; a test checks they agree): a fit whose
 # chi-square p-value is below it does not describe its points within their errors.
 MIN_P_VALUE = 1e-3
+
+# How the covariance is scaled (the fit JSON's covariance_scaling).
+COVARIANCE_SCALING = ("max(1, reduced chi2) x the covariance of the stated standard errors: widened by "
+                      "scatter beyond the error bars, never narrowed below what the error bars give")
+
+# The ocean drag a row felt (the decks: inputs/shear_wall.lmp, inputs/shear_lees_edwards.lmp),
+# by forcing version and shear mode.
+DRAG_MODELS = {("A", "wall"): "none", ("A", "lees_edwards"): "none",
+               ("B", "wall"): "ocean at rest (drag on the mean flow)",
+               ("B", "lees_edwards"): "ocean moving with the mean shear (drag on fluctuations only)"}
+
+
+def drag_model(version: str, shear_mode: str) -> str:
+    """The ocean drag of a row of ``version`` and ``shear_mode`` (DRAG_MODELS)."""
+    return DRAG_MODELS.get((str(version), str(shear_mode)), f"unknown (version {version}, {shear_mode})")
+
+
+def pooled(d: pd.DataFrame) -> dict:
+    """How many of the points ``d`` come from each shear mode and each drag model (columns
+    ``shear_mode`` and ``version``; a table without them counts as one unnamed mode)."""
+    if "shear_mode" not in d or "version" not in d:
+        return {"shear_modes": {}, "drag_models": {}}
+    models = [drag_model(v, m) for v, m in zip(d.version, d.shear_mode)]
+    return {"shear_modes": {str(k): int(n) for k, n in d.shear_mode.value_counts().sort_index().items()},
+            "drag_models": {str(k): int(n) for k, n in pd.Series(models, dtype=object).value_counts().sort_index().items()}}
+
+
+MU_PARAMETERS = ["mu_0", "mu_inf", "I_0"]
+MU_MODEL = "mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)"
 
 SELECTION_COLUMNS = ("usable", "unusable_reason", "steady", "quasi_static", "inertial_number")
 
@@ -105,19 +140,24 @@ def _fit(model, names, d, y, p0, bounds, min_p_value: float) -> dict:
     if n <= k:
         return {"status": f"not fitted: {n} usable points for {k} parameters", **out}
     try:
-        # absolute_sigma=False: the covariance is scaled by the reduced chi-square.
-        popt, pcov = optimize.curve_fit(model, x, yv, p0=p0, sigma=sigma, absolute_sigma=False,
+        # absolute_sigma=True: the covariance of the stated errors, scaled below.
+        popt, pcov = optimize.curve_fit(model, x, yv, p0=p0, sigma=sigma, absolute_sigma=True,
                                         bounds=bounds, maxfev=20000)
     except (RuntimeError, ValueError) as exc:
         return {"status": f"not fitted: least squares failed ({exc})", **out}
-    se = np.sqrt(np.diag(pcov))
     resid = (yv - model(x, *popt)) / sigma
+    gof = goodness_of_fit(resid, k, min_p_value)
+    factor = max(1.0, gof["reduced_chi2"])
+    pcov = pcov * factor
+    se = np.sqrt(np.diag(pcov))
     lo, hi = bounds
     problems = _problems(names, popt, se, lo, hi)
     out.update(problems=problems, relative_se_threshold=MAX_RELATIVE_SE,
                parameters_at_bound=[nm for nm, v, a, b in zip(names, popt, lo, hi) if _at_bound(v, a, b)],
-               **goodness_of_fit(resid, k, min_p_value), covariance_scaled_by_reduced_chi2=True,
-               covariance=np.where(np.isfinite(pcov), pcov, np.nan).tolist(), extrapolated=[])
+               **gof, covariance_scale_factor=float(factor), covariance_scaling=COVARIANCE_SCALING,
+               covariance=np.where(np.isfinite(pcov), pcov, np.nan).tolist(), extrapolated=[],
+               valid_for=(f"I in [{x.min():.3g}, {x.max():.3g}] only (the points fitted); outside it the law "
+                          "is an extrapolation"))
     for name, val, s in zip(names, popt, se):
         out[name] = float(val)
         out[f"{name}_se"] = float(s)
@@ -136,8 +176,8 @@ def _status(res: dict) -> dict:
     return res
 
 
-def confidence_band(model, params: dict, x, level: float = 0.95):
-    """Pointwise confidence band of a fitted curve by the delta method [lower, upper]."""
+def curve_se(model, params: dict, x):
+    """Standard error of a fitted curve at ``x`` by the delta method (its value, its se)."""
     names = params["parameters"]
     p = np.array([params[k] for k in names])
     cov = np.array(params["covariance"], dtype=float)
@@ -149,8 +189,13 @@ def confidence_band(model, params: dict, x, level: float = 0.95):
         dp = np.zeros_like(p)
         dp[j] = step
         jac[:, j] = (model(x, *(p + dp)) - model(x, *(p - dp))) / (2 * step)
-    half = stats.t.ppf(0.5 + level / 2, max(params["n_points"] - p.size, 1)) * np.sqrt(
-        np.einsum("ij,jk,ik->i", jac, cov, jac))
+    return f0, np.sqrt(np.einsum("ij,jk,ik->i", jac, cov, jac))
+
+
+def confidence_band(model, params: dict, x, level: float = 0.95):
+    """Pointwise confidence band of a fitted curve by the delta method [lower, upper]."""
+    f0, se = curve_se(model, params, x)
+    half = stats.t.ppf(0.5 + level / 2, max(params["n_points"] - len(params["parameters"]), 1)) * se
     return f0 - half, f0 + half
 
 
@@ -163,18 +208,11 @@ def _extrapolated(res: dict, name: str, measured, rule: str) -> None:
         res.setdefault("extrapolated_why", {})[name] = f"{name} = {res[name]:.3g} outside the {rule} [{lo:.3g}, {hi:.3g}]"
 
 
-def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False,
-                min_p_value: float = MIN_P_VALUE) -> dict:
-    """mu(I) fit to the rows :func:`select_points` keeps. Besides the goodness of fit and the
-    per-parameter checks, ``ok`` needs mu_0 < mu_inf (friction rising with I) and I_0 inside
-    the I range of the points used (otherwise the crossover is extrapolated). mu_0 and mu_inf,
-    the limits I -> 0 and I -> inf, are listed as ``extrapolated`` when they lie outside the
-    range of the measured mu (which does not by itself stop the status from being ``ok``)."""
-    d, selection = select_points(df, "mu", include_unsteady, include_quasi_static)
+def _fit_mu(d: pd.DataFrame, min_p_value: float) -> dict:
+    """The mu(I) fit of the points ``d`` with its checks (see :func:`fit_mu_of_I`)."""
     y = d.mu.to_numpy()
     p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(d.inertial_number))] if len(d) else None
-    res = _fit(rheologies.mu_of_I, ["mu_0", "mu_inf", "I_0"], d, "mu", p0, ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]),
-               min_p_value)
+    res = _fit(rheologies.mu_of_I, MU_PARAMETERS, d, "mu", p0, ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]), min_p_value)
     if "mu_0" in res:
         if not res["mu_0"] < res["mu_inf"]:
             res["problems"].append(f"mu_0 = {res['mu_0']:.3g} not below mu_inf = {res['mu_inf']:.3g}")
@@ -184,8 +222,53 @@ def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_
         for name in ("mu_0", "mu_inf"):
             _extrapolated(res, name, y, "range of the measured mu")
         _extrapolated(res, "I_0", d.inertial_number, "I range of the points")
-    res.update(selection=selection, model="mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)")
+    res.update(model=MU_MODEL, pooled=pooled(d))
     return _status(res)
+
+
+def compare_modes(by_mode: dict, max_z: float = 2.0) -> dict:
+    """Do the mu(I) laws of two shear modes agree where both have points? On the overlap of
+    their ``I_range_used`` (log grid of 50), the largest difference of the curves and the largest
+    z = |difference| / (combined delta-method standard error); ``agree`` when that z is at most
+    ``max_z``. Without two fitted modes or without an overlap, ``compared`` is False and ``why``
+    says which."""
+    fitted = {m: r for m, r in by_mode.items() if all(k in r for k in MU_PARAMETERS)}
+    if len(by_mode) < 2:
+        return {"compared": False, "why": "one shear mode only"}
+    if len(fitted) < 2:
+        missing = ", ".join(f"{m}: {r['status']}" for m, r in by_mode.items() if m not in fitted)
+        return {"compared": False, "why": f"no fit of each mode ({missing})"}
+    (m1, r1), (m2, r2) = sorted(fitted.items())[:2]
+    lo = max(r1["I_range_used"][0], r2["I_range_used"][0])
+    hi = min(r1["I_range_used"][1], r2["I_range_used"][1])
+    if not lo < hi:
+        return {"compared": False, "why": f"the I ranges of the points do not overlap ({m1} {r1['I_range_used']}, "
+                                          f"{m2} {r2['I_range_used']})"}
+    grid = np.logspace(np.log10(lo), np.log10(hi), 50)
+    f1, se1 = curve_se(rheologies.mu_of_I, r1, grid)
+    f2, se2 = curve_se(rheologies.mu_of_I, r2, grid)
+    z = np.abs(f1 - f2) / np.hypot(se1, se2)
+    return {"compared": True, "modes": [m1, m2], "I_range": [float(lo), float(hi)],
+            "max_abs_difference": float(np.max(np.abs(f1 - f2))), "max_z": float(np.max(z)), "z_limit": max_z,
+            "agree": bool(np.max(z) <= max_z)}
+
+
+def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False,
+                min_p_value: float = MIN_P_VALUE) -> dict:
+    """mu(I) fit to the rows :func:`select_points` keeps, pooled over the shear modes, and one
+    per shear mode of the table (``by_mode``, compared by :func:`compare_modes` in
+    ``mode_comparison``). Besides the goodness of fit and the per-parameter checks, ``ok`` needs
+    mu_0 < mu_inf (friction rising with I) and I_0 inside the I range of the points used
+    (otherwise the crossover is extrapolated). mu_0 and mu_inf, the limits I -> 0 and I -> inf,
+    are listed as ``extrapolated`` when they lie outside the range of the measured mu (which
+    does not by itself stop the status from being ``ok``)."""
+    d, selection = select_points(df, "mu", include_unsteady, include_quasi_static)
+    res = _fit_mu(d, min_p_value)
+    res["selection"] = selection
+    if "shear_mode" in df:
+        res["by_mode"] = {str(m): _fit_mu(d[d.shear_mode == m], min_p_value) for m in sorted(df.shear_mode.unique())}
+        res["mode_comparison"] = compare_modes(res["by_mode"])
+    return res
 
 
 def fit_phi_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False,
@@ -203,4 +286,4 @@ def fit_phi_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi
     for res in (lin, tanh):
         if "phi_0" in res:
             _extrapolated(res, "phi_0", d.phi, "range of the measured phi")
-    return {"linear": _status(lin), "tanh": _status(tanh), "selection": selection}
+    return {"linear": _status(lin), "tanh": _status(tanh), "selection": selection, "pooled": pooled(d)}

@@ -5,6 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
+from scipy import optimize
 
 from floerheo import fit, rheologies
 
@@ -38,16 +39,28 @@ def test_mu_of_I_recovers_coefficients_within_their_errors():
     assert cov.shape == (3, 3) and np.allclose(cov, cov.T)
 
 
-def test_covariance_is_scaled_by_the_reduced_chi_square():
-    """Error bars 10x too large: reduced chi-square falls 100x, the parameters' standard
-    errors stay (they follow the scatter, not the stated error bars)."""
+def test_covariance_is_scaled_by_max_1_and_the_reduced_chi_square():
+    """Scatter beyond the error bars widens the errors (covariance x reduced chi2); scatter
+    below them never narrows them: error bars 10x too large give reduced chi2 ~0.01, scale
+    factor 1 and the standard errors of the stated errors (10x those of the right ones)."""
     df = _synthetic(np.random.default_rng(9))
-    res = fit.fit_mu_of_I(df)
+    small3, small6 = (fit.fit_mu_of_I(df.assign(mu_se=df.mu_se / k)) for k in (3, 6))
+    assert small3["reduced_chi2"] > 1 and small6["reduced_chi2"] > 1
+    assert_allclose(small6["covariance_scale_factor"], small6["reduced_chi2"])
+    for name in TRUE_MU:  # scaled by chi2: the stated errors' size drops out
+        assert_allclose(small6[f"{name}_se"], small3[f"{name}_se"], rtol=1e-4)
     wide = fit.fit_mu_of_I(df.assign(mu_se=df.mu_se * 10))
-    assert_allclose(wide["reduced_chi2"], res["reduced_chi2"] / 100, rtol=1e-6)
+    assert wide["reduced_chi2"] < 0.02 and wide["covariance_scale_factor"] == 1.0
+    assert "max(1, reduced chi2)" in wide["covariance_scaling"] and "covariance_scaled_by_reduced_chi2" not in wide
+    # Unscaled: the covariance of the stated (10x) errors, sqrt(1 / reduced chi2) ~ 10x wider than
+    # the scaled convention would give.
+    _, pcov = optimize.curve_fit(rheologies.mu_of_I, df.inertial_number, df.mu, p0=[0.3, 0.7, 0.05],
+                                 sigma=df.mu_se * 10, absolute_sigma=True)
+    assert_allclose([wide[f"{n}_se"] for n in TRUE_MU], np.sqrt(np.diag(pcov)), rtol=1e-3)
+    assert_allclose(np.array(wide["covariance"]), pcov, rtol=1e-3, atol=1e-12)
     for name in TRUE_MU:
-        assert_allclose(wide[f"{name}_se"], res[f"{name}_se"], rtol=1e-4)
-    assert res["covariance_scaled_by_reduced_chi2"]
+        assert_allclose(wide[f"{name}_se"], small3[f"{name}_se"] * 30 / np.sqrt(small3["reduced_chi2"]),
+                        rtol=2e-3)
 
 
 def test_points_are_weighted_by_their_standard_errors():
@@ -355,3 +368,43 @@ def test_status_names_a_poor_fit_and_every_problem():
     res = fit._status({"status": "ok", "poor_fit": "reduced chi2 = 9", "problems": ["a = 1 at the bound", "b"]})
     assert res["status"] == "poor fit: reduced chi2 = 9; not constrained: a = 1 at the bound; b"
     assert fit._status({"status": "ok", "poor_fit": "", "problems": []})["status"] == "ok"
+
+
+def _two_modes(rng, shift=0.0, I_wall=None):
+    wall = _synthetic(rng, n=30, I=I_wall).assign(shear_mode="wall", version="B")
+    le = _synthetic(rng, n=30).assign(shear_mode="lees_edwards", version="B")
+    le["mu"] += shift
+    return pd.concat([wall, le], ignore_index=True)
+
+
+def test_fit_records_pooled_modes_drag_models_and_a_fit_per_mode():
+    res = fit.fit_mu_of_I(_two_modes(np.random.default_rng(21)))
+    assert res["pooled"] == {"shear_modes": {"lees_edwards": 30, "wall": 30},
+                             "drag_models": {fit.DRAG_MODELS[("B", "lees_edwards")]: 30,
+                                             fit.DRAG_MODELS[("B", "wall")]: 30}}
+    assert sorted(res["by_mode"]) == ["lees_edwards", "wall"]
+    for mode, sub in res["by_mode"].items():
+        assert sub["status"] == "ok" and sub["n_points"] == 30 and sub["pooled"]["shear_modes"] == {mode: 30}
+        for name, true in TRUE_MU.items():
+            assert abs(sub[name] - true) < 4 * sub[f"{name}_se"]
+    cmp = res["mode_comparison"]
+    assert cmp["compared"] and cmp["agree"] and cmp["max_z"] <= 2.0
+    assert_allclose(cmp["I_range"], [1e-4, 1.0])
+    assert res["valid_for"].startswith("I in [0.0001, 1] only")
+
+
+def test_mode_comparison_finds_a_shift_and_says_why_it_cannot_compare():
+    shifted = fit.fit_mu_of_I(_two_modes(np.random.default_rng(22), shift=0.05))
+    assert shifted["mode_comparison"]["compared"] and not shifted["mode_comparison"]["agree"]
+    assert shifted["mode_comparison"]["max_abs_difference"] == pytest.approx(0.05, abs=0.02)
+    apart = fit.fit_mu_of_I(_two_modes(np.random.default_rng(23), I_wall=np.logspace(1.5, 2, 30)))
+    assert not apart["mode_comparison"]["compared"]
+    # A mode without usable points: not fitted, and the comparison names it.
+    df = _two_modes(np.random.default_rng(24))
+    df.loc[df.shear_mode == "wall", "usable"] = False
+    res = fit.fit_mu_of_I(df)
+    assert res["by_mode"]["wall"]["status"].startswith("not fitted: 0 usable points")
+    assert res["mode_comparison"] == {"compared": False,
+                                      "why": "no fit of each mode (wall: not fitted: 0 usable points for 3 parameters)"}
+    assert res["pooled"]["shear_modes"] == {"lees_edwards": 30}
+    assert fit.compare_modes({"wall": res["by_mode"]["lees_edwards"]})["why"] == "one shear mode only"
