@@ -197,7 +197,8 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
         }
         rates = {"layer": (row["gamma_dot_layer_per_s"], row["gamma_dot_layer_se"]), "boundary": (gdot, 0.0)}
         row.update(reduce.inertial_columns(reduce.lengths_of(fsd_info), rates, rho, p_mean, se_p, cfg))
-        row.update(reduce.usability(row, -row["sigma_c_22_Pa"] / cell["pressure_target_Pa"], row["L_x2_m"], cfg))
+        row.update(reduce.usability(row, -row["sigma_c_22_Pa"] / cell["pressure_target_Pa"], row["L_x2_m"], cfg,
+                                    reduce.radius_ratio_of(fsd_info)))
         out.append(row)
         prof = read_profile(shear_dir / f"profile_{k}.txt", expected_frames=len(w))
         prof.insert(0, "gamma_dot_per_s", gdot)

@@ -17,8 +17,9 @@ with the Lees-Edwards mode) give the inertial numbers and the flags. Per averagi
     slope du1/dx2 of the sheared floes' velocities (per frame; mean and block error);
   - I = d gamma_dot sqrt(rho / p^c) for each d_a definition and each rate;
   - standard errors by block averaging over frames (blocking.py);
-  - flags: quasi_static, steady (with steady_reason: the failed criteria), pressure_held, phi_valid,
-    enough_floes, usable.
+  - flags: quasi_static, steady (with steady_reason: the failed criteria), pressure_held, phi_valid
+    (below the densest packing of the floe set's sizes), enough_floes, homogeneous_shear (the drag's
+    share of the applied shear stress), usable.
 Body force (version B): tau^c stays the layer average, the stress at the layer's mid-height
 under a drag spread through the layer; the steady state's momentum balance that it is held
 against includes the drag integrated over the layer (``expected_shear_stress``).
@@ -228,19 +229,68 @@ def inertial_columns(lengths_m: dict, rates: dict, rho: float, p_Pa: float, p_se
     return out
 
 
-def usability(row: dict, sigma_22_over_p: float, height_m: float, cfg: dict) -> dict:
-    """Physical-validity flags of a row: pressure held, 0 < phi < 1, enough floes across the
-    layer (height / inertial length >= ``reduce.min_floes_across``), finite mu, mu_se > 0, I;
-    ``usable`` when all hold (steadiness and creep are flagged apart), else the reasons."""
+# Densest packings of discs whose radii lie in [q r_max, r_max]: pi / (2 sqrt 3) (the hexagonal
+# packing of equal discs) for q > 0.742 (Blind 1969), and for any q at most the density of the
+# triangle of one disc of radius 1 and two of radius q touching each other (Florian 1960),
+# which tends to 1 as q -> 0: polydisperse packings fill the gaps of the large discs.
+HEXAGONAL_PACKING = np.pi / (2 * np.sqrt(3))
+BLIND_RADIUS_RATIO = 0.742
+
+
+def max_packing_fraction(radius_ratio: float) -> float:
+    """Upper bound of the area fraction phi of any packing of discs with radii between
+    ``radius_ratio`` x r_max and r_max (r_min / r_max of the floe set): pi / (2 sqrt 3) = 0.9069
+    above a ratio of 0.742 (Blind 1969: no mix of such sizes packs denser than equal discs),
+    else Florian's (1960) bound, the covered fraction of the triangle joining the centres of
+    a disc of radius 1 and two of radius q = ``radius_ratio``, all touching (0.978 at q = 0.056,
+    a demo floe set; 1 as q -> 0)."""
+    q = float(radius_ratio)
+    if not 0 < q <= 1:
+        raise ValueError(f"radius ratio r_min / r_max = {q!r} outside (0, 1]")
+    if q > BLIND_RADIUS_RATIO:
+        return float(HEXAGONAL_PACKING)
+    apex = 2 * np.arcsin(q / (1 + q))  # at the large disc's centre
+    base = (np.pi - apex) / 2  # at each small disc's centre
+    return float((apex / 2 + base * q**2) / (0.5 * (1 + q) ** 2 * np.sin(apex)))
+
+
+def drag_share(row: dict) -> float:
+    """|drag term| / (p tan theta): the fraction of the applied shear stress that the ocean
+    drag takes off the layer-averaged shear stress (``drag_shear_Pa``, see
+    :func:`drag_shear_stress`) in a wall-mode row. The shear stress then varies through the layer
+    by about this fraction about its mean, so the row averages different local stresses. 0
+    without drag; NaN at theta = 0 (nothing applied) and for rows without a drag term (Lees-Edwards:
+    its ocean moves with the mean shear, so the drag has no mean part across the cell)."""
+    drag = row.get("drag_shear_Pa", np.nan)
+    if not np.isfinite(drag):
+        return np.nan
+    if drag == 0:
+        return 0.0
+    applied = row["tau_expected_Pa"] - drag
+    return float(abs(drag) / abs(applied)) if applied != 0 else np.nan
+
+
+def usability(row: dict, sigma_22_over_p: float, height_m: float, cfg: dict, radius_ratio: float) -> dict:
+    """Physical-validity flags of a row: pressure held, 0 < phi < ``phi_max`` (the densest
+    packing of the floe set's sizes, :func:`max_packing_fraction` of ``radius_ratio`` = r_min /
+    r_max; phi counts the floes' full disc areas, so overlaps count twice, ~1e-3 of phi at the
+    softest allowed stiffness), enough floes across the layer (height / inertial length >=
+    ``reduce.min_floes_across``), homogeneous shear (:func:`drag_share` at most
+    ``reduce.max_drag_share``; NaN passes), finite mu, mu_se > 0, I; ``usable`` when all hold
+    (steadiness and creep are flagged apart), else the reasons."""
     red = cfg["reduce"]
     across = height_m / row["inertial_length_m"]
+    phi_max = max_packing_fraction(radius_ratio)
+    share = drag_share(row)
     flags = {"sigma_22_over_p": float(sigma_22_over_p),
              "pressure_held": bool(abs(sigma_22_over_p - 1) <= red["pressure_tolerance"]),
-             "phi_valid": bool(0 < row["phi"] < 1),
+             "phi_max": phi_max, "phi_valid": bool(0 < row["phi"] < phi_max),
              "floes_across_layer": float(across),
-             "enough_floes": bool(across >= red["min_floes_across"])}
-    reasons = [text for key, text in (("pressure_held", "pressure not held"), ("phi_valid", "phi outside (0, 1)"),
-                                      ("enough_floes", "too few floes across the layer")) if not flags[key]]
+             "enough_floes": bool(across >= red["min_floes_across"]),
+             "drag_share": share, "homogeneous_shear": not share > red["max_drag_share"]}
+    reasons = [text for key, text in (("pressure_held", "pressure not held"), ("phi_valid", "phi outside (0, phi_max)"),
+                                      ("enough_floes", "too few floes across the layer"),
+                                      ("homogeneous_shear", "drag share above reduce.max_drag_share")) if not flags[key]]
     if not all(np.isfinite(row[k]) for k in ("mu", "mu_se", "inertial_number")):
         reasons.append("mu or I not finite")
     elif not row["mu_se"] > 0:
@@ -250,9 +300,10 @@ def usability(row: dict, sigma_22_over_p: float, height_m: float, cfg: dict) -> 
 
 
 def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, cell: dict, cfg: dict,
-               lengths_m: dict) -> dict:
+               lengths_m: dict, radius_ratio: float) -> dict:
     """One steps.csv row from a window's per-frame series (frame_series), its contact stress
-    series [Pa] (the frame series or the summed stress/atom) and its top-body time series."""
+    series [Pa] (the frame series or the summed stress/atom) and its top-body time series;
+    ``radius_ratio``: r_min / r_max of the floe set (:func:`usability`)."""
     rho, p_target = cfg["floe"]["density_kg_m3"], cell["pressure_target_Pa"]
     v_top, L_x2 = win.v_top_m_s.to_numpy(), win.L_x2_m.to_numpy()
     gamma_dot = v_top.mean() / L_x2.mean()
@@ -296,7 +347,7 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
     }
     rates = {"layer": (row["gamma_dot_layer_per_s"], row["gamma_dot_layer_se"]), "boundary": (gamma_dot, se_gamma)}
     row.update(inertial_columns(lengths_m, rates, rho, p_mean, se_p, cfg))
-    row.update(usability(row, -row["sigma_c_22_Pa"] / p_target, row["layer_height_m"], cfg))
+    row.update(usability(row, -row["sigma_c_22_Pa"] / p_target, row["layer_height_m"], cfg, radius_ratio))
     return row
 
 
@@ -323,6 +374,11 @@ def layer_stress_series(win, cell: dict, h: float) -> pd.DataFrame:
     return stress_from_layer_sums(win.S_xx_Nm, win.S_yy_Nm, win.S_xy_Nm, area, h)
 
 
+def radius_ratio_of(fsd_info: dict) -> float:
+    """r_min / r_max of a floe set's fsd.json (the sample's smallest and largest diameter)."""
+    return fsd_info["d_min_m"] / fsd_info["d_max_m"]
+
+
 def lengths_of(fsd_info: dict) -> dict:
     """{definition: d_a [m]} of a floe set's fsd.json (None where it has none)."""
     return {name: fsd_info.get(key) for name, key in fsd.INERTIAL_LENGTHS.items()}
@@ -344,7 +400,8 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = 
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
         # Contact stress: from the contact frames when written, else the layer's summed stress/atom.
         cstress = series if contacts is not None else layer_stress_series(win, cell, cfg["floe"]["thickness_m"])
-        row = {"theta_index": k, **window_row(series, cstress, win, cell, cfg, lengths_of(fsd_info)),
+        row = {"theta_index": k,
+               **window_row(series, cstress, win, cell, cfg, lengths_of(fsd_info), radius_ratio_of(fsd_info)),
                "contact_stress_source": "contact frames" if contacts is not None else "summed stress/atom time series",
                "control_volume": CONTROL_VOLUME[contacts is not None]}
         out.append(row)

@@ -63,7 +63,7 @@ NAMED_UNITS = {
         "strain_window", "x2_over_H", "n_samples", "v_top_n_effective", "bin_index", "window", "id", "type")},
 }
 # The rows' yes/no flags (rheology.csv); unusable_reason says why a row is not usable.
-FLAGS = ("quasi_static", "steady", "pressure_held", "phi_valid", "enough_floes", "usable")
+FLAGS = ("quasi_static", "steady", "pressure_held", "phi_valid", "enough_floes", "homogeneous_shear", "usable")
 # Text columns: the run group and how a row was made.
 TEXT_COLUMNS = ("shear_mode", "version", "unusable_reason", "steady_reason", "inertial_length_definition",
                 "shear_rate_definition", "kinetic_stress_reference", "contact_stress_source", "control_volume")

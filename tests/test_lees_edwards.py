@@ -225,7 +225,7 @@ TARGETS = [0.05, 0.01]            # unsorted on purpose: rate k is the k-th smal
 GDOT = [0.004, 0.02]              # imposed rates [1/s]
 LAYER = [0.0041, 0.0195]          # mean profile slopes [1/s]
 TAU = [1800.0, 2400.0]            # contact shear stress [Pa]: mu 0.3 and 0.4
-FSD_INFO = {"d_a_truncated_m": 2.0, "d_a_sample_m": 1.8, "d_a_closed_form_m": 2.5}
+FSD_INFO = {"d_a_truncated_m": 2.0, "d_a_sample_m": 1.8, "d_a_closed_form_m": 2.5, "d_min_m": 1.0, "d_max_m": 3.0}
 X_OVER_H = np.array([0.125, 0.375, 0.625, 0.875])
 COUNTS = np.array([2, 3, 3, 0])  # the empty top chunk's (outlier) value must not count
 

@@ -139,11 +139,12 @@ def window(theta=np.degrees(np.arctan(0.5)), v_top=2.0 + 0.1 * ALT16, p=6000 + 1
 
 
 LENGTHS = {"truncated": 10.0, "sample": 9.0, "closed_form": 15.0}
+RADIUS_RATIO = 0.1  # r_min / r_max of the floe set
 
 
 def row(cfg, **kw):
     series, win = window(**kw)
-    return reduce.window_row(series, series, win, CELL, cfg, LENGTHS)
+    return reduce.window_row(series, series, win, CELL, cfg, LENGTHS, RADIUS_RATIO)
 
 
 def test_window_row_closed_forms(cfg):
@@ -174,12 +175,12 @@ def test_window_row_closed_forms(cfg):
 def test_configured_length_and_rate(cfg):
     other = {**cfg, "reduce": {**cfg["reduce"], "inertial_length": "closed_form", "shear_rate": "boundary"}}
     series, win = window()
-    r = reduce.window_row(series, series, win, CELL, other, LENGTHS)
+    r = reduce.window_row(series, series, win, CELL, other, LENGTHS, RADIUS_RATIO)
     assert r["inertial_length_definition"] == "closed_form" and r["shear_rate_definition"] == "boundary"
     assert_allclose([r["inertial_length_m"], r["shear_rate_per_s"]], [15.0, 0.02])
     assert_allclose(r["inertial_number"], 15.0 * 0.02 * np.sqrt(RHO / 6000.0))
     # A floe set without a closed form (uniform sizes) falls back on the truncated exact d_a.
-    r = reduce.window_row(series, series, win, CELL, other, {**LENGTHS, "closed_form": None})
+    r = reduce.window_row(series, series, win, CELL, other, {**LENGTHS, "closed_form": None}, RADIUS_RATIO)
     assert r["inertial_length_definition"] == "truncated" and np.isnan(r["inertial_number_closed_form"])
 
 
@@ -195,11 +196,11 @@ def test_accelerating_top_is_not_steady(cfg):
     v_top = 2.0 + 0.02 * np.arange(n) + 0.01 * np.tile(ALT, n // 8)
     win = pd.DataFrame({"time_s": np.arange(n) * 2.5, "theta_deg": win.theta_deg.iloc[0], "v_top_m_s": v_top,
                         "L_x2_m": 100.0})
-    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS)
+    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS, RADIUS_RATIO)
     assert not r["steady"] and not r["quasi_static"] and r["usable"]
     # The same samples without the drift are steady.
     win["v_top_m_s"] = 2.0 + 0.01 * np.tile(ALT, n // 8)
-    assert reduce.window_row(series, series, win, CELL, cfg, LENGTHS)["steady"]
+    assert reduce.window_row(series, series, win, CELL, cfg, LENGTHS, RADIUS_RATIO)["steady"]
 
 
 def test_too_few_effective_samples_of_v_top_is_not_steady(cfg):
@@ -241,7 +242,7 @@ def test_momentum_balance_out_of_tolerance_is_not_steady(cfg):
 
 
 @pytest.mark.parametrize("kw,reason", [({"s22": -5000.0}, "pressure not held"),
-                                       ({"phi": 1.2}, "phi outside (0, 1)"),
+                                       ({"phi": 0.97}, "phi outside (0, phi_max)"),  # above 0.966, the bound at r_min / r_max = 0.1
                                        ({"p": np.full(8, -1e-3)}, "mu or I not finite"),
                                        ({"tau": 3000.0 + 0 * PAIRS, "p": np.full(8, 6000.0)}, "mu_se not positive")])
 def test_unusable_rows_say_why(cfg, kw, reason):
@@ -251,7 +252,8 @@ def test_unusable_rows_say_why(cfg, kw, reason):
 
 def test_too_few_floes_across_the_layer(cfg):
     series, win = window()
-    r = reduce.window_row(series, series, win, CELL, cfg, {**LENGTHS, "truncated": 20.0})  # 50 m / 20 m = 2.5
+    # 50 m / 20 m = 2.5
+    r = reduce.window_row(series, series, win, CELL, cfg, {**LENGTHS, "truncated": 20.0}, RADIUS_RATIO)
     assert not r["enough_floes"] and not r["usable"] and r["unusable_reason"] == "too few floes across the layer"
 
 
@@ -365,7 +367,7 @@ STEPS_COLUMNS = sorted("""theta_index theta_deg n_frames window_s v_top_mean v_t
     inertial_length_m inertial_length_definition shear_rate_per_s shear_rate_definition inertial_number
     inertial_number_se inertial_number_truncated inertial_number_sample inertial_number_closed_form
     inertial_number_layer_rate inertial_number_boundary_rate sigma_22_over_p pressure_held phi_valid
-    floes_across_layer enough_floes usable unusable_reason""".split())
+    floes_across_layer enough_floes phi_max drag_share homogeneous_shear usable unusable_reason""".split())
 WALL_ONLY = sorted("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance".split())
 
 
@@ -377,7 +379,7 @@ def test_window_row_has_the_steps_columns(cfg):
 def test_kinetic_and_rotational_parts_enter_the_total_stress(cfg):
     series, win = window()
     series = series.assign(p_k_Pa=30.0, tau_k_Pa=5.0, p_rot_Pa=-10.0, v_fluct_rms_m_s=0.25)
-    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS)
+    r = reduce.window_row(series, series, win, CELL, cfg, LENGTHS, RADIUS_RATIO)
     assert_allclose([r["p_k_Pa"], r["tau_k_Pa"], r["p_rot_Pa"], r["v_fluct_rms_m_s"]], [30.0, 5.0, -10.0, 0.25])
     assert_allclose([r["p_t_Pa"], r["tau_t_Pa"]], [6020.0, 3005.0])
     assert_allclose([r["mu"], r["mu_t"]], [0.5, 3005.0 / 6020.0])
@@ -388,7 +390,7 @@ def test_kinetic_and_rotational_parts_enter_the_total_stress(cfg):
     assert_allclose([r["sigma_c_11_Pa"], r["sigma_c_22_Pa"], r["tau_c_antisym_Pa"]], [-12000 + 5940.0, -5940.0, 0.0])
     # The momentum balance counts tau^c + tau^k: 2700 + 300 is in balance, 2700 alone is not.
     kinetic = series.assign(tau_c_Pa=2700.0 + 0 * PAIRS, tau_k_Pa=300.0)
-    assert reduce.window_row(kinetic, kinetic, win, CELL, cfg, LENGTHS)["steady"]
+    assert reduce.window_row(kinetic, kinetic, win, CELL, cfg, LENGTHS, RADIUS_RATIO)["steady"]
     assert not row(cfg, tau=2650.0 + 0 * PAIRS)["steady"]
 
 
@@ -435,7 +437,7 @@ def test_contact_stress_components_of_the_column_pack(cfg):
 # -- reduce_run on the committed reference run (tests/data/wall) ----------------------------------
 
 WALL = Path(__file__).resolve().parent / "data" / "wall"
-FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 20.0}
+FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 20.0, "d_min_m": 6.0, "d_max_m": 60.0}
 
 
 def test_reduce_run_takes_each_theta_steps_window(cfg):
@@ -540,17 +542,55 @@ def test_inertial_number_edges(cfg):
 
 
 def test_usability_edges_and_reasons(cfg):
-    red = {**cfg["reduce"], "pressure_tolerance": 0.25, "min_floes_across": 5.0}
+    red = {**cfg["reduce"], "pressure_tolerance": 0.25, "min_floes_across": 5.0, "max_drag_share": 0.2}
     edge = {**cfg, "reduce": red}
     good = {"phi": 0.5, "mu": 0.5, "mu_se": 0.01, "inertial_number": 0.1, "inertial_length_m": 10.0}
-    flags = reduce.usability(good, 1.25, 50.0, edge)  # on the edges: |1.25 - 1| = 0.25, 50 / 10 = 5
+    flags = reduce.usability(good, 1.25, 50.0, edge, 0.1)  # on the edges: |1.25 - 1| = 0.25, 50 / 10 = 5
     assert flags["pressure_held"] and flags["enough_floes"] and flags["usable"]
-    for phi in (0.0, 1.0):
-        assert not reduce.usability({**good, "phi": phi}, 1.0, 50.0, edge)["phi_valid"]
-    bad = reduce.usability({**good, "phi": 1.0}, 1.5, 40.0, edge)
-    assert bad["unusable_reason"] == "pressure not held; phi outside (0, 1); too few floes across the layer"
-    assert reduce.usability({**good, "mu": np.nan}, 1.0, 50.0, edge)["unusable_reason"] == "mu or I not finite"
-    assert reduce.usability({**good, "mu_se": 0.0}, 1.0, 50.0, edge)["unusable_reason"] == "mu_se not positive"
+    assert flags["homogeneous_shear"] and np.isnan(flags["drag_share"])  # no drag term (Lees-Edwards)
+    phi_max = reduce.max_packing_fraction(0.1)
+    assert flags["phi_max"] == phi_max
+    for phi in (0.0, phi_max):
+        assert not reduce.usability({**good, "phi": phi}, 1.0, 50.0, edge, 0.1)["phi_valid"]
+    assert reduce.usability({**good, "phi": phi_max - 1e-9}, 1.0, 50.0, edge, 0.1)["phi_valid"]
+    bad = reduce.usability({**good, "phi": 1.0}, 1.5, 40.0, edge, 0.1)
+    assert bad["unusable_reason"] == "pressure not held; phi outside (0, phi_max); too few floes across the layer"
+    assert reduce.usability({**good, "mu": np.nan}, 1.0, 50.0, edge, 0.1)["unusable_reason"] == "mu or I not finite"
+    assert reduce.usability({**good, "mu_se": 0.0}, 1.0, 50.0, edge, 0.1)["unusable_reason"] == "mu_se not positive"
+    # Homogeneous shear: the drag takes at most reduce.max_drag_share of p tan(theta) = 100 Pa.
+    for drag, ok in ((-20.0, True), (-20.0001, False), (0.0, True)):
+        wall = {**good, "drag_shear_Pa": drag, "tau_expected_Pa": 100.0 + drag}
+        f = reduce.usability(wall, 1.0, 50.0, edge, 0.1)
+        assert f["homogeneous_shear"] == ok and f["usable"] == ok, drag
+        assert f["drag_share"] == pytest.approx(-drag / 100.0)
+    f = reduce.usability({**good, "drag_shear_Pa": -30.0, "tau_expected_Pa": 70.0}, 1.0, 50.0, edge, 0.1)
+    assert f["unusable_reason"] == "drag share above reduce.max_drag_share"
+    # theta = 0: nothing applied, no share (the row creeps and is flagged so).
+    assert np.isnan(reduce.drag_share({"drag_shear_Pa": -1e-3, "tau_expected_Pa": -1e-3}))
+
+
+def test_max_packing_fraction_from_the_radius_ratio():
+    """Equal discs and sizes within a ratio 0.742: the hexagonal packing pi / (2 sqrt 3) (Blind 1969).
+    Below, Florian's triangle bound, checked in closed form at q = 1 (where it is the hexagonal
+    packing) and q = sqrt(2) - 1 (a small disc fitting a square's hole: apex angle 2 arcsin(q / (1 + q))
+    = 2 arcsin(1 - 1/sqrt 2)), and rising to 1 as q -> 0: wide power-law floe sets may exceed 0.907."""
+    hexagonal = np.pi / (2 * np.sqrt(3))
+    assert_allclose(reduce.max_packing_fraction(1.0), hexagonal, rtol=1e-12)
+    assert_allclose(reduce.max_packing_fraction(0.743), hexagonal, rtol=1e-12)
+    q = np.sqrt(2) - 1
+    apex = 2 * np.arcsin(q / (1 + q))
+    expected = (apex / 2 + (np.pi - apex) / 2 * q**2) / (0.5 * (1 + q) ** 2 * np.sin(apex))
+    assert_allclose(reduce.max_packing_fraction(q), expected, rtol=1e-12)
+    # Florian's bound is continuous with the hexagonal one at q = 1 and lies above it below 0.742.
+    qs = np.linspace(0.01, 0.742, 50)
+    bound = np.array([reduce.max_packing_fraction(x) for x in qs])
+    assert np.all(bound > hexagonal) and np.all(np.diff(bound) < 0) and bound[0] > 0.99
+    assert reduce.max_packing_fraction(1e-6) < 1.0
+    # The demo's floe sets (d_min 6 m, d_max ~108 m): 0.979; the 15-floe uniform pack of phi 1.675 is refused.
+    assert 0.978 < reduce.max_packing_fraction(6 / 108) < 0.980
+    for bad in (0.0, -0.1, 1.5, np.nan):
+        with pytest.raises(ValueError, match="radius ratio"):
+            reduce.max_packing_fraction(bad)
 
 
 def _scaled(c, factor):
