@@ -1,11 +1,15 @@
 """The figure set of spec section 7, one set per forcing version (matplotlib, PNG).
 
-Every row of ``rheology.csv`` is drawn in one of four states (:func:`point_state`):
-steady flowing (filled), quasi-static (hollow), not steady (crosses, ``x`` wall and ``+``
-Lees-Edwards) and not usable (grey, with the reduction's reason in the legend). Colour
-marks the floe set (alpha, beta), marker shape the shear mode. Each figure function
-returns its (saved, closed) Figure; the artists that carry data have a ``gid`` naming what
-they show, so the data behind every curve can be read back and checked.
+Every symbol means one thing. Marker shape: the shear mode (circle wall-driven, square
+Lees-Edwards). Fill: the row's state (:func:`point_state`): filled steady flowing, hollow
+quasi-static, lower half filled not steady, and a grey ring, drawn on top of the other points,
+not usable (the reduction's reason in the legend). Colour: the floe set (alpha, beta), from a
+palette without the red and blue of the reference lines and the grey of the unusable rows. The
+legend has one entry per (shear mode, state) drawn, with its count, one per floe set, and one
+that counts the rows left out (:func:`left_out`: off a log axis, not finite, or outside the axes)
+in the same words in every figure. Each figure function returns its (saved, closed) Figure; the
+artists that carry data have a ``gid`` naming what they show, so the data behind every curve can
+be read back and checked.
 """
 
 from __future__ import annotations
@@ -23,11 +27,15 @@ from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # n
 from . import fit, rheologies  # noqa: E402
 
 MODE_MARKERS = {"wall": "o", "lees_edwards": "s"}
-UNSTEADY_MARKERS = {"wall": "x", "lees_edwards": "+"}
 MODE_NAMES = {"wall": "wall-driven", "lees_edwards": "Lees-Edwards"}
-UNUSABLE_GREY = "0.7"
+UNUSABLE_GREY = "0.45"
 STATES = ("steady", "quasi_static", "unsteady", "unusable")
-STATE_NAMES = {"steady": "steady, flowing", "quasi_static": "quasi-static (creep)", "unsteady": "not steady"}
+STATE_NAMES = {"steady": "steady, flowing", "quasi_static": "quasi-static (creep)", "unsteady": "not steady",
+               "unusable": "not usable"}
+# How each state fills its marker: (fill style, face drawn in the colour).
+STATE_FILLS = {"steady": "full", "quasi_static": "none", "unsteady": "bottom", "unusable": "none"}
+# Floe-set colours: tab10 without blue and red (the collisional and Hibler reference lines) and grey.
+SET_COLOURS = [c for i, c in enumerate(plt.cm.tab10.colors) if i not in (0, 3, 7)]
 RATE_SE = {"layer": "gamma_dot_layer_se", "boundary": "gamma_dot_se"}
 
 
@@ -48,6 +56,18 @@ def point_state(df: pd.DataFrame) -> pd.Series:
     return pd.Series(state, index=df.index)
 
 
+def marker_style(state: str, mode: str, colour) -> dict:
+    """Line2D keywords of a point of ``state`` and shear ``mode`` in ``colour``: the mode's
+    shape, the state's fill (STATE_FILLS), and for unusable rows a larger grey ring drawn
+    above the others (so that it never hides under a coloured point)."""
+    fill = STATE_FILLS[state]
+    if state == "unusable":
+        return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 7, "mfc": "none", "mec": UNUSABLE_GREY, "mew": 1.3,
+                "fillstyle": "none", "zorder": 4}
+    return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 5, "mfc": "none" if fill == "none" else colour,
+            "mfcalt": "white", "mec": colour, "mew": 1.0, "fillstyle": fill, "zorder": 2}
+
+
 def _modes(df: pd.DataFrame) -> pd.Series:
     return df.shear_mode.astype(str)
 
@@ -55,56 +75,71 @@ def _modes(df: pd.DataFrame) -> pd.Series:
 def _floe_set_colours(df: pd.DataFrame) -> dict:
     """One colour per floe set (alpha, beta), so that sets of different alpha are never mixed."""
     sets = sorted({(float(a), float(b)) for a, b in zip(df.alpha, df.beta)})
-    cmap = plt.cm.tab10 if len(sets) <= 10 else plt.cm.viridis
-    cols = cmap(np.arange(len(sets)) if len(sets) <= 10 else np.linspace(0, 0.95, len(sets)))
-    return dict(zip(sets, cols))
+    if len(sets) <= len(SET_COLOURS):
+        return dict(zip(sets, SET_COLOURS))
+    return dict(zip(sets, plt.cm.viridis(np.linspace(0, 0.95, len(sets)))))
 
 
 def _set_label(alpha, beta) -> str:
     return rf"$\alpha$ = {alpha:g}, $\beta$ = {beta:g} m"
 
 
-def _points(ax, df, x, y, xerr=None, yerr=None, creep_error_bars=True):
-    """Draw every row of ``df`` at (x, y) in its state, coloured by floe set; returns the
-    colours used, for the legend. Unusable rows and (with ``creep_error_bars=False``)
-    quasi-static ones are drawn without error bars."""
-    colours = _floe_set_colours(df)
+def _points(ax, df, x, y, colours, xerr=None, yerr=None, creep_error_bars=True):
+    """Draw every row of ``df`` at (x, y) in its state, coloured by floe set (``colours``:
+    :func:`_floe_set_colours` of the whole table, so that every panel agrees). Unusable rows and
+    (with ``creep_error_bars=False``) quasi-static ones are drawn without error bars."""
     state, mode = point_state(df), _modes(df)
     for (st, md, a, b), d in df.groupby([state, mode, df.alpha.astype(float), df.beta.astype(float)]):
-        c = UNUSABLE_GREY if st == "unusable" else colours[(a, b)]
+        style = marker_style(st, md, colours[(a, b)])
         bars = st != "unusable" and (creep_error_bars or st != "quasi_static")
-        marker = UNSTEADY_MARKERS.get(md, "x") if st == "unsteady" else MODE_MARKERS.get(md, "o")
         cont = ax.errorbar(d[x], d[y], xerr=d[xerr] if bars and xerr else None, yerr=d[yerr] if bars and yerr else None,
-                           fmt=marker, ms=4 if st == "unusable" else 5, mfc="none" if st == "quasi_static" else c,
-                           mec=c, ecolor=c, alpha=0.9, lw=0.8, zorder=1 if st == "unusable" else 2)
+                           ls="none", ecolor=colours[(a, b)], alpha=0.9, lw=0.8, **style)
         cont.lines[0].set_gid(f"points|{st}|{md}|{a:g}|{b:g}")
-    return colours
 
 
-def _legend(ax, df, colours, extra=(), y=None, **kw):
-    """Proxy legend: floe-set colours, shear-mode markers, point states (with counts), the
-    unusable rows' reasons (and how many of them lie outside the y limits of column ``y``),
-    then ``extra`` handles (curves)."""
-    state, handles = point_state(df), []
-    for (a, b), c in colours.items():
-        handles.append(Line2D([], [], ls="", marker="o", color=c, label=_set_label(a, b)))
-    for md in sorted(_modes(df).unique()):
-        handles.append(Line2D([], [], ls="", marker=MODE_MARKERS.get(md, "o"), color="k",
-                              label=MODE_NAMES.get(md, md)))
-    for st, name in STATE_NAMES.items():
-        if (state == st).any():
-            mk = "o" if st != "unsteady" else "x"
-            handles.append(Line2D([], [], ls="", marker=mk, color="k", mfc="none" if st == "quasi_static" else "k",
-                                  label=f"{name} ({(state == st).sum()})"))
+def left_out(df: pd.DataFrame, drawn: pd.Series, why: dict) -> Line2D | None:
+    """A markerless legend entry counting the rows of ``df`` not drawn (``drawn`` False), by
+    state and by reason (``why``: {reason: boolean mask}, each row counted under its first
+    reason), e.g. 'not drawn: 3 of 40 rows (2 quasi-static (creep), 1 not usable): 2 with
+    I <= 0 (log axis), 1 outside the axes'; None when every row is drawn."""
+    missing = ~drawn.astype(bool)
+    if not missing.any():
+        return None
+    states = point_state(df[missing]).value_counts()
+    by_state = ", ".join(f"{states[s]} {STATE_NAMES[s]}" for s in STATES if s in states)
+    counted, reasons = pd.Series(False, index=df.index), []
+    for reason, mask in why.items():
+        n = int((missing & mask & ~counted).sum())
+        counted |= missing & mask
+        if n:
+            reasons.append(f"{n} {reason}")
+    label = f"not drawn: {int(missing.sum())} of {len(df)} rows ({by_state}): " + ", ".join(reasons)
+    return Line2D([], [], ls="", marker="", gid="not_drawn", label=textwrap.fill(label, 44))
+
+
+def _inside(ax, df, x, y) -> pd.Series:
+    """Rows whose (x, y) lies inside the axes' current limits."""
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    return (df[x] >= x0) & (df[x] <= x1) & (df[y] >= y0) & (df[y] <= y1)
+
+
+def _legend(ax, df, colours, extra=(), **kw):
+    """Legend: one entry per (shear mode, state) drawn with its count and glyph, the reasons of
+    the unusable rows, one colour swatch per floe set, then ``extra`` handles (curves, the count
+    of rows left out)."""
+    state, mode, handles = point_state(df), _modes(df), []
+    for md in sorted(mode.unique(), key=lambda m: m != "wall"):
+        for st in STATES:
+            n = int(((state == st) & (mode == md)).sum())
+            if n:
+                handles.append(Line2D([], [], ls="", **marker_style(st, md, "k"),
+                                      label=f"{MODE_NAMES.get(md, md)}, {STATE_NAMES[st]} ({n})"))
     bad = df[state == "unusable"]
     if len(bad):
         reasons = ", ".join(f"{r} ({n})" for r, n in bad.unusable_reason.fillna("").value_counts().items())
-        if y is not None:
-            lo, hi = ax.get_ylim()
-            outside = int(((bad[y] < lo) | (bad[y] > hi)).sum())
-            reasons += f"; {outside} outside the axes" if outside else ""
-        handles.append(Line2D([], [], ls="", marker="o", ms=4, color=UNUSABLE_GREY,
-                              label=textwrap.fill(f"not usable: {reasons}", 40)))
+        handles.append(Line2D([], [], ls="", marker="", label=textwrap.fill(f"not usable: {reasons}", 44)))
+    for (a, b), c in colours.items():
+        handles.append(Line2D([], [], ls="-", lw=5, color=c, label=_set_label(a, b)))
     ax.legend(handles=handles + list(extra), fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0, **kw)
 
@@ -112,8 +147,9 @@ def _legend(ax, df, colours, extra=(), y=None, **kw):
 def _fit_text(name: str, res: dict) -> str:
     sel = res.get("selection", {})
     removed = ", ".join(f"{k} {v}" for k, v in sel.get("removed", {}).items() if v)
+    valid = f"; holds for {res['valid_for']}" if res.get("valid_for") and "parameters" in res else ""
     return textwrap.fill(f"{name}: {res.get('status', 'no fit')} [{res.get('n_points', 0)} points"
-                         + (f"; removed: {removed}" if removed else "") + "]", 90)
+                         + (f"; removed: {removed}" if removed else "") + valid + "]", 100, break_on_hyphens=False)
 
 
 def _fit_flaws(res: dict) -> str:
@@ -126,39 +162,47 @@ def _fit_flaws(res: dict) -> str:
     return f" ({'; '.join(parts)})" if parts else ""
 
 
-def _draw_fit(ax, model, res: dict, styles: tuple, label: str):
-    """The fitted curve over the I range of the points used only: black in ``styles[0]`` with
-    its 95 % band when the status is ``ok``, grey in ``styles[1]`` without a band otherwise.
-    Returns the legend handle, labelled with what is wrong and what is extrapolated."""
+def draw_fit(ax, model, res: dict, label: str, colour="k", styles=("-", "--"), gid: str | None = None) -> Line2D:
+    """A fitted curve over the I range of the points used only (the law holds there only):
+    ``styles[0]`` with its 95 % band when the status is ``ok``, ``styles[1]`` without a band
+    otherwise, in ``colour`` (the band too, lighter). Returns the legend handle, labelled with
+    what is wrong and what is extrapolated; for a fit without parameters, a markerless handle
+    with its status, nothing drawn. The curve's gid is ``gid`` (default 'fit|<label>'), its
+    band's 'band|<label>' or 'band <gid>'."""
+    gid = gid or f"fit|{label}"
     if not all(k in res for k in res.get("parameters", ["?"])) or not res.get("I_range_used"):
-        return None
+        return Line2D([], [], ls="", marker="", label=f"{label}: {res.get('status', 'no fit')}")
     grid = np.logspace(*np.log10(res["I_range_used"]), 200)
-    p = [res[k] for k in res["parameters"]]
     ok = res["status"] == "ok"
     if ok:
         lo, hi = fit.confidence_band(model, res, grid)
-        ax.fill_between(grid, lo, hi, color="0.6", alpha=0.35, lw=0, gid=f"band|{label}")
-    (line,) = ax.plot(grid, model(grid, *p), styles[0] if ok else styles[1], color="k" if ok else "0.45", lw=1.4,
-                      gid=f"fit|{label}", label=label + _fit_flaws(res))
+        ax.fill_between(grid, lo, hi, color=colour if colour != "k" else "0.6", alpha=0.3, lw=0,
+                        gid=f"band|{label}" if gid.startswith("fit|") else f"band {gid}")
+    (line,) = ax.plot(grid, model(grid, *[res[k] for k in res["parameters"]]), styles[0] if ok else styles[1],
+                      color=colour, lw=1.4, gid=gid, label=label + _fit_flaws(res))
     return line
 
 
 def _against_I(df: pd.DataFrame, y: str):
-    """Figure with every row of ``y`` against I > 0 on a log axis; y limits from the usable points.
-    Returns the figure, its axes, the drawn rows, their colours and a legend handle counting the
-    rows not drawn (I <= 0 has no place on a log axis; nor has a non-finite ``y``), or None."""
+    """Figure with every row of ``y`` against I > 0 on a log axis (a non-finite ``y`` has no
+    place either). Returns the figure, its axes, the drawn rows and the floe-set colours."""
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    positive, finite = df.inertial_number > 0, np.isfinite(df[y])
-    d = df[positive & finite]
-    colours = _points(ax, d, "inertial_number", y, yerr=f"{y}_se")
+    d = df[(df.inertial_number > 0) & np.isfinite(df[y])]
+    colours = _floe_set_colours(df)
+    _points(ax, d, "inertial_number", y, colours, yerr=f"{y}_se")
     ax.set_xscale("log")
     ax.set_xlabel(f"inertial number $I$ ({_definitions(d)})")
-    why = [f"{n} with I <= 0 (log axis)" for n in [int((~positive).sum())] if n]
-    why += [f"{n} with {y} not finite" for n in [int((positive & ~finite).sum())] if n]
-    not_drawn = (Line2D([], [], ls="", marker="", gid="not_drawn",
-                        label=textwrap.fill(f"not drawn: {len(df) - len(d)} rows, " + ", ".join(why), 40))
-                 if why else None)
-    return fig, ax, d, colours, not_drawn
+    return fig, ax, d, colours
+
+
+def _finish_against_I(ax, df: pd.DataFrame, y: str, colours, extra) -> None:
+    """Legend of an against-I figure once its limits are set: the rows inside the axes by mode
+    and state, and the rest counted by :func:`left_out`."""
+    positive, finite = df.inertial_number > 0, np.isfinite(df[y])
+    inside = positive & finite & _inside(ax, df, "inertial_number", y)
+    note = left_out(df, inside, {"with I <= 0 (log axis)": ~positive, f"with {y} not finite": ~finite,
+                                 "outside the axes": ~inside})
+    _legend(ax, df[inside], colours, extra + ([note] if note else []))
 
 
 def _length_definition(df: pd.DataFrame) -> str:
@@ -187,12 +231,34 @@ def _limits_from_usable(ax, d: pd.DataFrame, y: str, include=()):
         ax.set_ylim(lo - pad, hi + pad)
 
 
+def _mode_text(fit_result: dict) -> str:
+    """The per-shear-mode fits and their comparison, one line for the figure."""
+    if not fit_result.get("by_mode"):
+        return ""
+    parts = []
+    for mode, res in fit_result["by_mode"].items():
+        if res["status"] == "ok":
+            law = ", ".join(f"{k} = {res[k]:.3g} +- {res[k + '_se']:.2g}" for k in fit.MU_PARAMETERS)
+            parts.append(f"{MODE_NAMES.get(mode, mode)}: ok ({law}; {res['n_points']} points)")
+        else:
+            parts.append(f"{MODE_NAMES.get(mode, mode)}: {res['status']} ({res['n_points']} points)")
+    cmp = fit_result.get("mode_comparison", {})
+    if cmp.get("compared"):
+        parts.append(f"the modes' laws {'agree' if cmp['agree'] else 'differ'} on I = {cmp['I_range'][0]:.2g}-"
+                     f"{cmp['I_range'][1]:.2g} (largest difference {cmp['max_z']:.2g} standard errors)")
+    elif cmp:
+        parts.append(f"modes not compared: {cmp['why']}")
+    return textwrap.fill("per shear mode: " + "; ".join(parts), 100, break_on_hyphens=False)
+
+
 def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
-    fig, ax, d, colours, not_drawn = _against_I(df, "mu")
-    extra = [h for h in [_draw_fit(ax, rheologies.mu_of_I, fit_result, ("-", "--"), r"$\mu(I)$ fit")] if h is not None]
+    fig, ax, d, colours = _against_I(df, "mu")
+    curve = draw_fit(ax, rheologies.mu_of_I, fit_result, r"$\mu(I)$ fit")
     if fit_result.get("status") == "ok":
-        extra[-1].set_label(r"$\mu(I)$: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g, 95 %% band"
-                            % tuple(fit_result[k] for k in ("mu_0", "mu_inf", "I_0")) + _fit_flaws(fit_result))
+        curve.set_label(r"$\mu(I)$ on I = %.2g-%.2g only: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g, 95 %% band"
+                        % (*fit_result["I_range_used"], *(fit_result[k] for k in fit.MU_PARAMETERS))
+                        + _fit_flaws(fit_result))
+    extra = [curve]
     mu_vp = rheologies.hibler_vp_mu(2.0)
     extra.append(ax.axhline(mu_vp, color="tab:red", ls="--", lw=1, label=f"Hibler VP, e = 2: $\\mu$ = {mu_vp:g}"))
     flowing = d[point_state(d).isin(["steady", "unsteady"]) & np.isfinite(d.v_fluct_rms_m_s)]
@@ -215,25 +281,25 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
         extra.append(h)
     ax.set_ylabel(r"$\mu = \tau^c / p^c$")
     ax.set_title(f"version {version}", fontsize=10)
-    ax.text(0.0, -0.16, _fit_text("fit", fit_result), transform=ax.transAxes, va="top", fontsize=7, gid="status")
-    _legend(ax, d, colours, extra + ([not_drawn] if not_drawn else []), y="mu")
+    text = _fit_text("fit", fit_result) + ("\n" + _mode_text(fit_result) if fit_result.get("by_mode") else "")
+    ax.text(0.0, -0.16, text, transform=ax.transAxes, va="top", fontsize=7, gid="status")
+    _finish_against_I(ax, df, "mu", colours, extra)
     return _save(fig, path)
 
 
 def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str):
-    fig, ax, d, colours, not_drawn = _against_I(df, "phi")
+    fig, ax, d, colours = _against_I(df, "phi")
     extra, lines = [], []
     for key, model, style in (("linear", rheologies.phi_linear, ("-", "--")),
                               ("tanh", rheologies.phi_tanh, ("-.", ":"))):
         res = fits.get(key, {})
-        h = _draw_fit(ax, model, res, style, res.get("model", key))
-        extra += [h] if h is not None else []
+        extra.append(draw_fit(ax, model, res, res.get("model", key), styles=style))
         lines.append(_fit_text(key, {**res, "selection": fits.get("selection", {})}))
     _limits_from_usable(ax, d, "phi")
     ax.set_ylabel(r"concentration $\phi$ (sheared region)")
     ax.set_title(f"version {version}", fontsize=10)
     ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, gid="status")
-    _legend(ax, d, colours, extra + ([not_drawn] if not_drawn else []), y="phi")
+    _finish_against_I(ax, df, "phi", colours, extra)
     return _save(fig, path)
 
 
@@ -248,26 +314,28 @@ def _rate_se(df: pd.DataFrame) -> pd.Series:
 
 def tau_vs_gamma_dot(df: pd.DataFrame, path, version: str):
     """tau^c against the shear rate per pressure, log-log: flowing rows with error bars,
-    creeping rows hollow without (their relative errors are large and would hide the
-    flowing branch); rows with a rate or tau^c <= 0 cannot sit on log axes and are counted."""
+    creeping rows without (their relative errors are large and would hide the flowing
+    branch); rows with a rate or tau^c <= 0 cannot sit on log axes and are counted, as in
+    every figure, by :func:`left_out`."""
     pressures = sorted(df.pressure_target_Pa.unique())
     fig, axes = plt.subplots(1, len(pressures), figsize=(5.2 * len(pressures) + 2.2, 4.2), squeeze=False)
     df = df.assign(_rate_se=_rate_se(df))
+    colours = _floe_set_colours(df)
+    drawn = pd.Series(False, index=df.index)
     for ax, p in zip(axes[0], pressures):
         d = df[df.pressure_target_Pa == p]
         shown = d[(d.shear_rate_per_s > 0) & (d.tau_c_Pa > 0)]
-        colours = _points(ax, shown, "shear_rate_per_s", "tau_c_Pa", xerr="_rate_se", yerr="tau_c_se",
-                          creep_error_bars=False)
+        _points(ax, shown, "shear_rate_per_s", "tau_c_Pa", colours, xerr="_rate_se", yerr="tau_c_se",
+                creep_error_bars=False)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(rf"shear rate $\dot\gamma$ ({_rate_definition(d)}) [s$^{{-1}}$]")
         ax.set_ylabel(r"$\tau^c$ [Pa]")
         ax.set_title(f"version {version}, p = {p:g} Pa", fontsize=10)
-        if len(d) > len(shown):
-            n = len(d) - len(shown)
-            ax.text(0.02, 0.98, f"{n} row{'s' if n > 1 else ''} with rate or $\\tau^c$ <= 0 not shown",
-                    transform=ax.transAxes, va="top", fontsize=7, gid="not_shown")
-    _legend(axes[0, -1], df, _floe_set_colours(df))
+        drawn[shown.index] = _inside(ax, shown, "shear_rate_per_s", "tau_c_Pa")
+    note = left_out(df, drawn, {r"with $\dot\gamma$ <= 0 (log axis)": ~(df.shear_rate_per_s > 0),
+                                r"with $\tau^c$ <= 0 (log axis)": ~(df.tau_c_Pa > 0), "outside the axes": ~drawn})
+    _legend(axes[0, -1], df[drawn], colours, [note] if note else [])
     return _save(fig, path)
 
 
@@ -280,7 +348,7 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
     """Shear rate against d_a and alpha, coloured by the forcing step (theta for the wall
     mode; the target I for Lees-Edwards, shown only where the table has no wall rows since
     there the rate is imposed); marker per beta, hollow quasi-static, a cross over rows not
-    steady, grey rows not usable."""
+    steady, a grey ring (above the others) over rows not usable; the rows left out are counted."""
     wall = df[df.shear_mode == "wall"]
     d = wall if len(wall) else df
     by_theta = len(wall) > 0
@@ -301,22 +369,29 @@ def gamma_dot_vs_fsd(df: pd.DataFrame, path, version: str):
                 rows = ((d.beta == beta) & (state == st)).to_numpy()
                 if not rows.any():
                     continue
-                c = (np.tile(matplotlib.colors.to_rgba(UNUSABLE_GREY), (rows.sum(), 1)) if st == "unusable"
-                     else colours[rows])
+                if st == "unusable":  # a grey ring above the other points, as in every figure
+                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker=marker, s=48, linewidths=1.3,
+                               facecolors="none", edgecolors=UNUSABLE_GREY, zorder=4, gid=f"points|{st}|{beta:g}")
+                    continue
+                c = colours[rows]
                 ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker=marker, s=26, linewidths=1.0,
                            facecolors="none" if st == "quasi_static" else c, edgecolors=c, gid=f"points|{st}|{beta:g}")
                 if st == "unsteady":
                     # Larger than the marker, so that it shows on dark fills too.
-                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker="x", s=70, c="k", linewidths=0.9)
+                    ax.scatter(d[x][rows] + shift, d.shear_rate_per_s[rows], marker="x", s=70, c="k", linewidths=0.9,
+                               gid=f"cross|{beta:g}")
         ax.set_xlabel(label)
         ax.set_yscale("symlog", linthresh=1e-5)
     axes[0].set_ylabel(rf"shear rate $\dot\gamma$ ({_rate_definition(d)}) [s$^{{-1}}$]")
     handles = [Line2D([], [], ls="", marker=m, color="k", mfc="none", label=rf"$\beta$ = {b:g} m")
                for b, m in zip(betas, BETA_MARKERS * len(betas))]
-    handles += [Line2D([], [], ls="", marker="o", color="k", label="flowing (filled)"),
-                Line2D([], [], ls="", marker="o", color="k", mfc="none", label="quasi-static (hollow)"),
-                Line2D([], [], ls="", marker="x", color="k", label="not steady"),
-                Line2D([], [], ls="", marker="o", color=UNUSABLE_GREY, label="not usable")]
+    # Marker shape means beta here: the states are named in words, not by another shape.
+    handles += [Line2D([], [], ls="", marker="", label=text) for text in
+                ("filled: steady, flowing", "hollow: quasi-static (creep)", "black x over the marker: not steady",
+                 "grey ring: not usable")]
+    note = left_out(df, pd.Series(df.index.isin(d.index), index=df.index),
+                    {"Lees-Edwards (imposed rate)": df.shear_mode != "wall"})
+    handles += [note] if note else []
     axes[1].legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.3, 1.0), borderaxespad=0.0)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=STEP_CMAP), ax=axes, pad=0.02,
                  label=r"$\theta$ [deg]" if by_theta else r"$\log_{10} I_{target}$")

@@ -156,7 +156,7 @@ def _fit(model, names, d, y, p0, bounds, min_p_value: float) -> dict:
                parameters_at_bound=[nm for nm, v, a, b in zip(names, popt, lo, hi) if _at_bound(v, a, b)],
                **gof, covariance_scale_factor=float(factor), covariance_scaling=COVARIANCE_SCALING,
                covariance=np.where(np.isfinite(pcov), pcov, np.nan).tolist(), extrapolated=[],
-               valid_for=(f"I in [{x.min():.3g}, {x.max():.3g}] only (the points fitted); outside it the law "
+               valid_for=(f"I in [{x.min():.3g}, {x.max():.3g}] only (the I range fitted); outside it the law "
                           "is an extrapolation"))
     for name, val, s in zip(names, popt, se):
         out[name] = float(val)

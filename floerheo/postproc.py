@@ -19,7 +19,7 @@ from matplotlib.patches import Circle
 from . import figures, fit, results, rheologies
 
 PHI_FORMS = {"linear": (rheologies.phi_linear, "-"), "tanh": (rheologies.phi_tanh, "-.")}
-MU_PARAMETERS = ["mu_0", "mu_inf", "I_0"]
+MU_PARAMETERS = fit.MU_PARAMETERS
 
 
 def version_colours(versions) -> dict:
@@ -37,31 +37,13 @@ def not_drawn_note(n: int) -> str:
 
 
 def draw_points(ax, d: pd.DataFrame, y: str, colour, version: str) -> None:
-    """Every row of d at (I, y) in its state and shear mode's marker, in the version's colour
-    (grey when not usable, without an error bar)."""
+    """Every row of d at (I, y) in its state and shear mode's marker (figures.marker_style), in
+    the version's colour (a grey ring when not usable, without an error bar)."""
     state = figures.point_state(d)
     for (st, mode), g in d.groupby([state, d.shear_mode]):
-        c = figures.UNUSABLE_GREY if st == "unusable" else colour
-        marker = figures.UNSTEADY_MARKERS[mode] if st == "unsteady" else figures.MODE_MARKERS[mode]
-        bars = ax.errorbar(g.inertial_number, g[y], yerr=None if st == "unusable" else g[f"{y}_se"], fmt=marker,
-                           ms=5, mec=c, ecolor=c, mfc="none" if st == "quasi_static" else c, lw=0.8)
+        bars = ax.errorbar(g.inertial_number, g[y], yerr=None if st == "unusable" else g[f"{y}_se"], ls="none",
+                           ecolor=colour, lw=0.8, **figures.marker_style(st, mode, colour))
         bars[0].set_gid(f"points {version} {y} {st} {mode}")
-
-
-def draw_fit(ax, fitted: dict, model, colour, style: str, label: str, gid: str) -> None:
-    """A fit over the I range of its points: solid (``style``) with its 95 % band when ``ok``,
-    dashed without a band when not constrained, only its status in the legend when not fitted."""
-    names = fitted["parameters"]
-    if not all(n in fitted for n in names):
-        ax.plot([], [], " ", label=f"{label}: {fitted['status']}")
-        return
-    grid = np.logspace(*np.log10(fitted["I_range_used"]), 200)
-    ok = fitted["status"] == "ok"
-    if ok:
-        lo, hi = fit.confidence_band(model, fitted, grid)
-        ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0, gid=f"band {gid}")
-    ax.plot(grid, model(grid, *[fitted[n] for n in names]), style if ok else "--", color=colour, lw=1.5,
-            label=f"{label}: {'ok' if ok else 'not constrained'}", gid=gid)
 
 
 def sweep_figure(rheology: pd.DataFrame, fits: dict, title: str = ""):
@@ -71,25 +53,28 @@ def sweep_figure(rheology: pd.DataFrame, fits: dict, title: str = ""):
     fig, (ax_mu, ax_phi) = plt.subplots(1, 2, figsize=(13, 4.8))
     drawn = rheology.inertial_number > 0
     shown = rheology[drawn]
+    curves = {ax_mu: [], ax_phi: []}
     for version, colour in colours.items():
         d = shown[shown.version == version]
         draw_points(ax_mu, d, "mu", colour, version)
         draw_points(ax_phi, d, "phi", colour, version)
-        draw_fit(ax_mu, fits[version]["mu"], rheologies.mu_of_I, colour, "-", f"version {version} mu(I)",
-                 f"fit {version} mu")
+        curves[ax_mu].append(figures.draw_fit(ax_mu, rheologies.mu_of_I, fits[version]["mu"], f"version {version} mu(I)",
+                                              colour, gid=f"fit {version} mu"))
         for form, (model, style) in PHI_FORMS.items():
-            draw_fit(ax_phi, fits[version]["phi"][form], model, colour, style, f"version {version} phi {form}",
-                     f"fit {version} phi {form}")
+            curves[ax_phi].append(figures.draw_fit(ax_phi, model, fits[version]["phi"][form],
+                                                   f"version {version} phi {form}", colour, (style, "--"),
+                                                   gid=f"fit {version} phi {form}"))
     modes = sorted(rheology.shear_mode.unique(), key=lambda m: m != "wall")
-    proxies = [plt.Line2D([], [], ls="", marker=figures.MODE_MARKERS[m], color="k", label=figures.MODE_NAMES[m])
-               for m in modes]
-    proxies += [plt.Line2D([], [], ls="", marker="o", color=c, label=f"version {v}") for v, c in colours.items()]
+    states = figures.point_state(rheology)
+    proxies = [plt.Line2D([], [], ls="", **figures.marker_style(st, m, "k"),
+                          label=f"{figures.MODE_NAMES[m]}, {figures.STATE_NAMES[st]}")
+               for m in modes for st in figures.STATES if ((states == st) & (rheology.shear_mode == m)).any()]
+    proxies += [plt.Line2D([], [], ls="-", lw=5, color=c, label=f"version {v}") for v, c in colours.items()]
     for ax, label in ((ax_mu, r"$\mu = \tau^c / p^c$"), (ax_phi, r"concentration $\phi$")):
         ax.set_xscale("log")
         ax.set_xlabel("inertial number $I$")
         ax.set_ylabel(label)
-        handles, _ = ax.get_legend_handles_labels()
-        ax.legend(handles=proxies + handles, fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.15), ncol=2)
+        ax.legend(handles=proxies + curves[ax], fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.15), ncol=2)
     fig.suptitle(title)
     fig.text(0.99, 0.01, not_drawn_note(int((~drawn).sum())), ha="right", fontsize=8, gid="not drawn")
     return fig
@@ -215,10 +200,11 @@ def compare_figure(points: pd.DataFrame, fitted: dict, reference: dict, referenc
     bars[0].set_gid("points")
     grid = np.logspace(np.log10(min([1e-3, *points.inertial_number])), np.log10(max([1.0, *points.inertial_number])), 300)
     ax.plot(grid, rheologies.mu_of_I(grid, **reference), "k:", lw=1.5, label=reference_label, gid="reference")
-    draw_fit(ax, fitted, rheologies.mu_of_I, colour, "-", "sweep fit", "fit")
+    fit_handle = figures.draw_fit(ax, rheologies.mu_of_I, fitted, "sweep fit", colour, gid="fit")
     ax.set_xscale("log")
     ax.set_ylabel(r"$\mu$")
-    ax.legend(fontsize=8)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + ([] if fit_handle in handles else [fit_handle]), fontsize=8)
     ax.set_title(f"sweep fit: {fitted['status']}", fontsize=9)
     ax_r.axhline(0, color="k", lw=0.8)
     ax_r.plot(points.inertial_number, points.residual, "o", color=colour, ms=4, gid="residuals")

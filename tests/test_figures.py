@@ -113,24 +113,52 @@ def test_mu_of_I_draws_every_row_in_its_state_and_floe_set(tmp_path):
         x, y = _xy(line)
         assert_allclose(np.sort(x), np.sort(rows.inertial_number))
         assert_allclose(y[np.argsort(x)], rows.mu.to_numpy()[np.argsort(rows.inertial_number.to_numpy())])
-        # State and mode in the marker: hollow creep, crosses not steady, grey not usable.
-        marker = line.get_marker()
-        if st == "unsteady":
-            assert marker == figures.UNSTEADY_MARKERS[mode]
-        else:
-            assert marker == figures.MODE_MARKERS[mode]
-        assert (str(line.get_markerfacecolor()) == "none") == (st == "quasi_static")
-        if st == "unusable":
-            assert matplotlib.colors.same_color(line.get_markeredgecolor(), figures.UNUSABLE_GREY)
+        # Shape: the shear mode; fill: the state; grey rings above the others: not usable.
+        assert line.get_marker() == figures.MODE_MARKERS[mode]
+        assert line.get_fillstyle() == figures.STATE_FILLS[st]
+        assert (str(line.get_markerfacecolor()) == "none") == (st in ("quasi_static", "unusable"))
+        grey = matplotlib.colors.same_color(line.get_markeredgecolor(), figures.UNUSABLE_GREY)
+        assert grey == (st == "unusable")
+        # (errorbar lifts its marker line 0.1 above the bars)
+        assert line.get_zorder() > 4 if st == "unusable" else line.get_zorder() < 3
         drawn += len(x)
     assert drawn == len(df)
-    # Floe sets of different alpha never share a colour.
+    # Floe sets of different alpha never share a colour, and none is a reference line's or the grey.
     steady = {gid: lines[0].get_markerfacecolor() for gid, lines in points.items() if "|steady|wall|" in gid}
     assert len({tuple(c) for c in steady.values()}) == len(FLOE_SETS)
-    labels = [" ".join(t.get_text().split()) for t in fig.axes[0].get_legend().get_texts()]
-    assert "wall-driven" in labels and "Lees-Edwards" in labels
-    assert any("not usable: pressure not held (1); 1 outside the axes" in t for t in labels)
-    assert any(t.startswith("not steady (8)") for t in labels) and "quasi-static (creep) (28)" in labels
+    for c in steady.values():
+        assert not any(matplotlib.colors.same_color(c, ref) for ref in ("tab:red", "tab:blue", figures.UNUSABLE_GREY))
+    labels = _legend_labels(fig)
+    assert "wall-driven, steady, flowing (11)" in labels and "Lees-Edwards, steady, flowing (24)" in labels
+    assert "wall-driven, quasi-static (creep) (28)" in labels and "wall-driven, not steady (8)" in labels
+    # The unusable row (mu = -0.46) lies below the axes: counted as not drawn, with its state.
+    assert "not drawn: 1 of 72 rows (1 not usable): 1 outside the axes" in labels
+    assert not any(t.startswith("wall-driven, not usable") for t in labels)
+
+
+def _glyph(h):
+    return (h.get_marker(), h.get_fillstyle(), matplotlib.colors.same_color(h.get_markeredgecolor(),
+                                                                            figures.UNUSABLE_GREY))
+
+
+def test_every_glyph_means_one_thing_and_is_in_the_legend(tmp_path):
+    """Each marker drawn (shape, fill, grey or not) has exactly one legend entry; no two entries
+    share a glyph; floe sets are colour swatches without a marker; unusable rows drawn on top."""
+    df = _table(modes=("wall", "lees_edwards"))
+    df.loc[df.index[(df.shear_mode == "lees_edwards")][3], ["usable", "unusable_reason"]] = [False, "pressure not held"]
+    fig = figures.mu_of_I(df, fit.fit_mu_of_I(df), tmp_path / "mu_I.png", "A")
+    handles = fig.axes[0].get_legend().legend_handles
+    with_marker = [h for h in handles if h.get_marker() not in ("", "None", None, "d")]  # "d": SHL87
+    glyphs = [_glyph(h) for h in with_marker]
+    assert len(glyphs) == len(set(glyphs)), [h.get_label() for h in with_marker]
+    (x0, x1), (y0, y1) = fig.axes[0].get_xlim(), fig.axes[0].get_ylim()
+    seen = {_glyph(lines[0]) for lines in _artists(fig, "points|").values()
+            if any(x0 <= x <= x1 and y0 <= y <= y1 for x, y in zip(*_xy(lines[0])))}
+    assert seen == set(glyphs)
+    swatches = [h for h in handles if "alpha" in h.get_label()]
+    assert len(swatches) == len(FLOE_SETS) and all(h.get_marker() in ("", "None") for h in swatches)
+    labels = _legend_labels(fig)
+    assert "Lees-Edwards, not usable (1)" in labels and "not usable: pressure not held (1)" in labels
 
 
 def test_mu_of_I_fit_curve_and_band_only_over_the_points_used(tmp_path):
@@ -152,6 +180,15 @@ def test_mu_of_I_fit_curve_and_band_only_over_the_points_used(tmp_path):
     # The status is printed; the unusable row with mu = -0.46 does not set the y limits.
     (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
     assert status.get_text().startswith("fit: ok [") and f"{mu_fit['n_points']} points" in status.get_text()
+    # The law holds over the points' I range only, in the label and the status; each mode's own fit below.
+    lo_I, hi_I = mu_fit["I_range_used"]
+    assert curve.get_label().startswith(r"$\mu(I)$ on I = %.2g-%.2g only:" % (lo_I, hi_I))
+    text = " ".join(status.get_text().split())
+    assert f"holds for I in [{lo_I:.3g}, {hi_I:.3g}] only" in text
+    assert text.count("per shear mode: ") == 1 and "Lees-Edwards: ok (mu_0 = " in text
+    assert f"wall-driven: {mu_fit['by_mode']['wall']['status']} (11 points)" in text
+    cmp = mu_fit["mode_comparison"]
+    assert f"the modes' laws {'agree' if cmp['agree'] else 'differ'} on I = " in text
     usable = df[df.usable]
     ylo, yhi = fig.axes[0].get_ylim()
     assert ylo <= 0.0 and -0.2 < ylo and (usable.mu + usable.mu_se).max() <= yhi < 1.0
@@ -182,8 +219,9 @@ def _legend_labels(fig):
 
 
 def test_rows_off_the_log_axis_are_counted_not_drawn(tmp_path):
-    """Rows with I <= 0 (a top body running backwards) or no mu have no place on the figure: the
-    legend's state counts are those drawn, and one entry says how many were left out and why."""
+    """Rows with I <= 0 (a top body running backwards), no mu, or outside the axes are not seen:
+    the legend's counts are those inside the axes, and one entry says how many were left out, of
+    which states and why, in the same words in every figure."""
     df = _table(modes=("wall", "lees_edwards"))
     flowing = df.index[~df.quasi_static & df.steady & df.usable]
     df.loc[flowing[:2], "inertial_number"] = [0.0, -1e-4]
@@ -193,14 +231,15 @@ def test_rows_off_the_log_axis_are_counted_not_drawn(tmp_path):
     drawn = sum(len(_xy(line)[0]) for (line,) in _artists(fig, "points|").values())
     assert drawn == len(df) - 3
     labels = _legend_labels(fig)
-    assert "not drawn: 3 rows, 2 with I <= 0 (log axis), 1 with mu not finite" in labels
-    n_steady = int((figures.point_state(df) == "steady").sum())
-    assert f"steady, flowing ({n_steady - 3})" in labels
-    # phi is finite in every row: only the two with I <= 0 are left out of phi(I).
+    assert ("not drawn: 4 of 72 rows (3 steady, flowing, 1 not usable): 2 with I <= 0 (log axis), 1 with mu not "
+            "finite, 1 outside the axes") in labels
+    n_steady = int(((figures.point_state(df) == "steady") & (df.shear_mode == "wall")).sum())
+    assert f"wall-driven, steady, flowing ({n_steady - 3})" in labels
+    # phi is finite in every row and the unusable row's phi inside the axes: only the two with I <= 0.
     fig = figures.phi_of_I(df, phi_fit, tmp_path / "phi_I.png", "A")
-    assert "not drawn: 2 rows, 2 with I <= 0 (log axis)" in _legend_labels(fig)
+    assert "not drawn: 2 of 72 rows (2 steady, flowing): 2 with I <= 0 (log axis)" in _legend_labels(fig)
     # Nothing left out: no such entry.
-    clean = _table(modes=("wall",))
+    clean = _table(modes=("wall",), unusable=False)
     fig = figures.mu_of_I(clean, fit.fit_mu_of_I(clean), tmp_path / "mu_I2.png", "A")
     assert not any(t.startswith("not drawn") for t in _legend_labels(fig))
 
@@ -272,7 +311,9 @@ def test_tau_vs_gamma_dot_log_axes_creep_without_error_bars(tmp_path):
     bars = sum(len(c.get_segments()) for c in ax.collections)
     flowing = (shown & state.isin(["steady", "unsteady"])).sum()
     assert bars == 2 * flowing
-    assert any(t.get_gid() == "not_shown" and t.get_text().startswith("1 row with") for t in ax.texts)
+    # Left out as in every figure: by state and reason (the row running backwards creeps).
+    labels = [" ".join(t.get_text().split()) for t in ax.get_legend().get_texts()]
+    assert r"not drawn: 1 of 48 rows (1 quasi-static (creep)): 1 with $\dot\gamma$ <= 0 (log axis)" in labels
     # The x axis spans the flowing branch without creep error bars stretching it below zero.
     assert ax.get_xlim()[0] > 0
 
@@ -295,13 +336,18 @@ def test_gamma_dot_vs_fsd_marks_quasi_static_points_and_beta(tmp_path):
         assert_allclose(np.sort(x), np.sort(rows.inertial_length_m))
         assert_allclose(np.sort(y), np.sort(rows.shear_rate_per_s))
         face = coll.get_facecolors()
-        assert (len(face) == 0) == (st == "quasi_static")  # hollow creep
+        assert (len(face) == 0) == (st in ("quasi_static", "unusable"))  # hollow creep, grey rings
         markers.setdefault(beta, set()).add(coll.get_paths()[0].vertices.tobytes())
         seen += len(x)
     assert seen == len(wall)  # Lees-Edwards rows (imposed rate) not drawn
     assert len(markers) == 2 and markers["20"].isdisjoint(markers["30"])  # one marker shape per beta
-    labels = [t.get_text() for t in fig.axes[1].get_legend().get_texts()]
-    assert r"$\beta$ = 20 m" in labels and "quasi-static (hollow)" in labels
+    labels = [" ".join(t.get_text().split()) for t in fig.axes[1].get_legend().get_texts()]
+    assert r"$\beta$ = 20 m" in labels and "hollow: quasi-static (creep)" in labels
+    assert "not drawn: 24 of 72 rows (24 steady, flowing): 24 Lees-Edwards (imposed rate)" in labels
+    # Unusable rows: grey rings above the coloured points.
+    (ring,) = [c for c in ax.collections if (c.get_gid() or "").startswith("points|unusable|")]
+    assert ring.get_zorder() > max(c.get_zorder() for c in ax.collections if "|steady|" in (c.get_gid() or ""))
+    assert matplotlib.colors.same_color(ring.get_edgecolors()[0], figures.UNUSABLE_GREY)
 
 
 def test_velocity_profiles_one_curve_per_run_and_step_in_bin_order(tmp_path):
