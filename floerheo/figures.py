@@ -62,9 +62,9 @@ def marker_style(state: str, mode: str, colour) -> dict:
     above the others (so that it never hides under a coloured point)."""
     fill = STATE_FILLS[state]
     if state == "unusable":
-        return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 7, "mfc": "none", "mec": UNUSABLE_GREY, "mew": 1.3,
+        return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 8, "mfc": "none", "mec": UNUSABLE_GREY, "mew": 1.3,
                 "fillstyle": "none", "zorder": 4}
-    return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 5, "mfc": "none" if fill == "none" else colour,
+    return {"marker": MODE_MARKERS.get(mode, "o"), "ms": 6, "mfc": "none" if fill == "none" else colour,
             "mfcalt": "white", "mec": colour, "mew": 1.0, "fillstyle": fill, "zorder": 2}
 
 
