@@ -28,7 +28,8 @@ RHEOLOGY_COLUMNS = ["alpha", "beta", "pressure_target_Pa", "version", "theta_deg
                     "p_c_Pa", "tau_c_Pa", "mu", "mu_t", "inertial_number", "inertial_number_se",
                     "inertial_number_closed_form", "inertial_number_truncated", "inertial_number_sample",
                     "inertial_number_boundary_rate", "inertial_number_layer_rate", "phi", "sigma_22_over_p",
-                    "quasi_static", "steady", "pressure_held", "phi_valid", "enough_floes", "usable",
+                    "quasi_static", "steady", "pressure_held", "phi_max", "phi_valid", "enough_floes", "drag_share",
+                    "homogeneous_shear", "usable",
                     "unusable_reason", "mu_se", "spinup_s", "window_configured_s", "fsd_seed"]
 FIGURES = ["mu_I.png", "phi_I.png", "tau_vs_gamma_dot.png", "velocity_profiles.png"]
 # What a checkout needs to run the workflow (a copy is edited by the tests below).
