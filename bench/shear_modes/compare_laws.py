@@ -71,8 +71,11 @@ def section(bench: dict, demo: dict, rows: pd.DataFrame) -> list[str]:
             a[np.argsort(used.inertial_number.to_numpy())] for a in (fd_pts, sd_pts, z, inside))):
         out.append(f"| {r.alpha:g}, {r.beta:g} | {r.inertial_number:.3g} | {r.mu:.3f} ± {r.mu_se:.3f} | "
                    f"{f:.3f} ± {s:.3f} | {zz:+.1f} | {'' if ins else 'extrapolated'} |")
-    worst = float(np.max(np.abs(fd - fb) / np.hypot(sb, sd)))
-    out += ["", f"Reading: where both were measured the two laws differ by up to {worst:.1f} combined standard errors; "
+    fine = np.geomspace(lo, hi, 50)
+    (fb50, sb50), (fd50, sd50) = _at(bench, fine), _at(demo, fine)
+    worst = float(np.max(np.abs(fd50 - fb50) / np.hypot(sb50, sd50)))
+    out += ["", f"Reading: where both were measured (I = {lo:.3g}-{hi:.3g}, 50 points) the two laws differ by up to "
+            f"{worst:.1f} combined standard errors; "
             f"below I = {d_lo:.3g} the demo's law is an extrapolation and misses this benchmark's points by up to "
             f"{float(np.max(np.abs(z[~inside]))) if (~inside).any() else float('nan'):.1f} combined standard errors. "
             "The fitted mu_0, mu_inf and I_0 describe the points of the I range they were fitted on "
