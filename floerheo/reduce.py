@@ -242,8 +242,8 @@ def max_packing_fraction(radius_ratio: float) -> float:
     ``radius_ratio`` x r_max and r_max (r_min / r_max of the floe set): pi / (2 sqrt 3) = 0.9069
     above a ratio of 0.742 (Blind 1969: no mix of such sizes packs denser than equal discs),
     else Florian's (1960) bound, the covered fraction of the triangle joining the centres of
-    a disc of radius 1 and two of radius q = ``radius_ratio``, all touching (0.978 at q = 0.056,
-    a demo floe set; 1 as q -> 0)."""
+    a disc of radius 1 and two of radius q = ``radius_ratio``, all touching (0.973-0.978 for
+    the demo's floe sets, q ~ 0.06; 1 as q -> 0)."""
     q = float(radius_ratio)
     if not 0 < q <= 1:
         raise ValueError(f"radius ratio r_min / r_max = {q!r} outside (0, 1]")
