@@ -586,7 +586,7 @@ def test_max_packing_fraction_from_the_radius_ratio():
     bound = np.array([reduce.max_packing_fraction(x) for x in qs])
     assert np.all(bound > hexagonal) and np.all(np.diff(bound) < 0) and bound[0] > 0.99
     assert reduce.max_packing_fraction(1e-6) < 1.0
-    # The demo's floe sets (d_min 6 m, d_max ~108 m): 0.979; the 15-floe uniform pack of phi 1.675 is refused.
+    # Sizes 6-108 m (the demo's d_min and diameter cap): 0.979; the 15-floe uniform pack of phi 1.675 is refused.
     assert 0.978 < reduce.max_packing_fraction(6 / 108) < 0.980
     for bad in (0.0, -0.1, 1.5, np.nan):
         with pytest.raises(ValueError, match="radius ratio"):
