@@ -54,9 +54,9 @@ def pooled(d: pd.DataFrame) -> dict:
     ``shear_mode`` and ``version``; a table without them counts as one unnamed mode)."""
     if "shear_mode" not in d or "version" not in d:
         return {"shear_modes": {}, "drag_models": {}}
-    models = [drag_model(v, m) for v, m in zip(d.version, d.shear_mode)]
+    models = pd.Series([drag_model(v, m) for v, m in zip(d.version, d.shear_mode)], dtype=object)
     return {"shear_modes": {str(k): int(n) for k, n in d.shear_mode.value_counts().sort_index().items()},
-            "drag_models": {str(k): int(n) for k, n in pd.Series(models, dtype=object).value_counts().sort_index().items()}}
+            "drag_models": {str(k): int(n) for k, n in models.value_counts().sort_index().items()}}
 
 
 MU_PARAMETERS = ["mu_0", "mu_inf", "I_0"]

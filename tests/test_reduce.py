@@ -242,7 +242,7 @@ def test_momentum_balance_out_of_tolerance_is_not_steady(cfg):
 
 
 @pytest.mark.parametrize("kw,reason", [({"s22": -5000.0}, "pressure not held"),
-                                       ({"phi": 0.97}, "phi outside (0, phi_max)"),  # above 0.966, the bound at r_min / r_max = 0.1
+                                       ({"phi": 0.97}, "phi outside (0, phi_max)"),  # bound at r_min/r_max 0.1: 0.966
                                        ({"p": np.full(8, -1e-3)}, "mu or I not finite"),
                                        ({"tau": 3000.0 + 0 * PAIRS, "p": np.full(8, 6000.0)}, "mu_se not positive")])
 def test_unusable_rows_say_why(cfg, kw, reason):

@@ -57,7 +57,8 @@ def section(bench: dict, demo: dict, rows: pd.DataFrame) -> list[str]:
     fb, sb = _at(bench, grid)
     fd, sd = _at(demo, grid)
     out += [f"On the common range I = {lo:.3g}-{hi:.3g}:", "",
-            "| I | mu, this benchmark's law | mu, demo's law | difference / combined s.e. |", "| --- | --- | --- | --- |"]
+            "| I | mu, this benchmark's law | mu, demo's law | difference / combined s.e. |",
+            "| --- | --- | --- | --- |"]
     out += [f"| {x:.3g} | {b:.3f} ± {e:.3f} | {d:.3f} ± {s:.3f} | {(d - b) / np.hypot(e, s):+.1f} |"
             for x, b, e, d, s in zip(grid, fb, sb, fd, sd)]
     used, _ = fit.select_points(rows)
