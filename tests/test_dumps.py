@@ -15,7 +15,9 @@ from floerheo.dumps import TruncatedOutputError
 from .conftest import DECKS, REPO, run_lmp
 
 DATA = Path(__file__).resolve().parent / "data"
-FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 20.0}
+# d_min_m / d_max_m: twice the smallest and largest radius in tests/data/wall's frames.
+FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 20.0,
+            "d_min_m": 5.002, "d_max_m": 20.575}
 
 
 def _copy(mode, tmp_path) -> Path:
