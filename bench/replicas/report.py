@@ -1,5 +1,5 @@
-"""Coverage of the reported standard errors against replica scatter: README.md and coverage.png
-from results.csv (bench/replicas/run.py).
+"""Coverage of the reported standard errors against replica scatter: README.md, summary.csv and
+coverage.png from results_wall.csv and results_lees_edwards.csv (bench/replicas/run.py).
 
 z-score of replica i: (x_i - mean of the other replicas) / sqrt(se_i^2 + sum_j!=i se_j^2 / (R-1)^2),
 which is standard normal when every se is the true error of its run. Trajectory replicas
@@ -28,6 +28,37 @@ from common import write_markdown  # noqa: E402
 
 ESTIMATORS = {"plateau": "before: plateau of the blocking curve", "fixed": "after: floerheo/blocking.py"}
 KINDS = {"trajectory": "same pack, nudged floes", "pack": "new floe sets and packs"}
+MODES = {"wall": "wall cell (theta steps)", "lees_edwards": "Lees-Edwards cell (target I steps)"}
+WALL_STALE = HERE / "before" / "results_wall.csv"  # the wall rows of commit 969ccb8, before the present code
+# Where the wall rows come from: the present code's, else the stale ones (said so in the README).
+WALL_SOURCES = (HERE / "results_wall.csv", WALL_STALE)
+LE_SOURCE = HERE / "results_lees_edwards.csv"
+
+
+def wall_rows(path: Path) -> pd.DataFrame:
+    """Wall rows in the common layout: windows that jammed (quasi-static) sit on another branch
+    than their flowing replicas and are left out, as the fits leave them out."""
+    df = pd.read_csv(path)
+    df = df[~df.quasi_static.astype(bool)]
+    return pd.DataFrame({
+        "mode": "wall", "window": df.window_s.map(lambda w: f"{w:g} s"), "version": df.version,
+        "seed": df.seed, "kick": df.kick, "step": df.theta_deg, "quantity": df.quantity, "estimator": df.estimator,
+        "value": df.value, "se": df.se, "ref_n_effective": df.v_top_n_effective,
+        "ref_reliable": df.v_top_reliable.astype(bool), "ref_increment_corr": df.v_top_increment_corr,
+        "fit_row": True, "n_floes": df.n_floes, "run_wall_s": df.run_wall_s,
+        "run_cpu_s": df.run_cpu_s if "run_cpu_s" in df else np.nan})
+
+
+def le_rows(path: Path) -> pd.DataFrame:
+    """Lees-Edwards rows in the common layout; ``fit_row``: steady and usable, the rows a fit takes."""
+    df = pd.read_csv(path)
+    return pd.DataFrame({
+        "mode": "lees_edwards", "window": df.window_strain.map(lambda w: f"strain {w:g}"), "version": df.version,
+        "seed": df.seed, "kick": df.kick, "step": df.inertial_number_target, "quantity": df.quantity,
+        "estimator": df.estimator, "value": df.value, "se": df.se, "ref_n_effective": df.ref_n_effective,
+        "ref_reliable": df.ref_reliable.astype(bool), "ref_increment_corr": df.ref_increment_corr,
+        "fit_row": df.steady.astype(bool) & df.usable.astype(bool), "n_floes": df.n_floes,
+        "run_wall_s": df.run_wall_s, "run_cpu_s": df.run_cpu_s})
 
 
 def loo_z(values: np.ndarray, se: np.ndarray) -> np.ndarray:
@@ -38,17 +69,13 @@ def loo_z(values: np.ndarray, se: np.ndarray) -> np.ndarray:
     return (values - others) / np.sqrt(se**2 + var_others)
 
 
-def flowing(df: pd.DataFrame) -> pd.DataFrame:
-    """Windows that flow: a run that jammed (quasi-static) sits on another branch than its
-    flowing replicas, and the fits leave it out as well."""
-    return df[~df.quasi_static.astype(bool)]
+POINT = ["mode", "window", "version", "step", "quantity", "estimator"]
 
 
 def z_scores(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
-    keys = ["window_s", "version", "theta_deg", "quantity", "estimator"]
     # Trajectory replicas: every run of one pack; pack replicas: the unperturbed run of each pack.
-    groups = {"trajectory": (df, keys + ["seed"]), "pack": (df[df.kick == 0], keys)}
+    groups = {"trajectory": (df, POINT + ["seed"]), "pack": (df[df.kick == 0], POINT)}
     for kind, (data, by) in groups.items():
         for key, g in data.groupby(by):
             if len(g) < 3:
@@ -56,7 +83,8 @@ def z_scores(df: pd.DataFrame) -> pd.DataFrame:
             z = loo_z(g.value.to_numpy(), g.se.to_numpy())
             for (_, r), zi in zip(g.iterrows(), z):
                 rows.append({**dict(zip(by, key)), "kind": kind, "seed": r.seed, "kick": r.kick, "z": zi,
-                             "se": r.se, "replica_sd": g.value.std(ddof=1), "reliable": bool(r.v_top_reliable)})
+                             "se": r.se, "replica_sd": g.value.std(ddof=1), "reliable": bool(r.ref_reliable),
+                             "fit_row": bool(r.fit_row)})
     return pd.DataFrame(rows)
 
 
@@ -66,24 +94,26 @@ def summary(z: pd.DataFrame) -> pd.DataFrame:
         return pd.Series({"n": len(g), "rms_z": np.sqrt(np.mean(g.z**2)), "within_1se": (a < 1).mean(),
                           "within_2se": (a < 2).mean(), "max_abs_z": a.max(),
                           "replica_sd_over_se": np.median(g.replica_sd / g.se)})
-    return z.groupby(["kind", "version", "quantity", "estimator"]).apply(stats, include_groups=False).reset_index()
+    by = ["mode", "kind", "window", "version", "step", "quantity", "estimator"]
+    return z.groupby(by).apply(stats, include_groups=False).reset_index()
 
 
 def pooled_scatter(df: pd.DataFrame) -> pd.DataFrame:
-    """Per point (version, window, theta, quantity, estimator): the sd of one pack's trajectory
-    replicas pooled over packs, and the median reported se."""
-    keys = ["version", "window_s", "theta_deg", "quantity", "estimator"]
-    var = df.groupby(keys + ["seed"]).value.var(ddof=1).groupby(level=keys).mean()
-    return pd.DataFrame({"replica_sd": np.sqrt(var), "se": df.groupby(keys).se.median(),
-                         "v_top_n_effective": df.groupby(keys).v_top_n_effective.median()}).reset_index()
+    """Per point (mode, window, version, step, quantity, estimator): the sd of one pack's
+    trajectory replicas pooled over the packs that have them, and the median reported se."""
+    traj = df[df.groupby(POINT + ["seed"]).kick.transform("size") >= 3]
+    var = traj.groupby(POINT + ["seed"]).value.var(ddof=1).groupby(level=POINT).mean()
+    return pd.DataFrame({"replica_sd": np.sqrt(var), "se": traj.groupby(POINT).se.median(),
+                         "ref_n_effective": traj.groupby(POINT).ref_n_effective.median()}).reset_index()
 
 
 def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
-    quantities = sorted(z.quantity.unique())
+    """One row per shear mode: |z| of trajectory and of pack replicas per quantity, before and
+    after, and the trajectory replicas' sd over the median reported se per point."""
     styles = (("plateau", "tab:red"), ("fixed", "tab:blue"))
-    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
+    fig, axes = plt.subplots(2, 3, figsize=(17, 9.5))
 
-    def strip(ax, d, column):
+    def strip(ax, d, column, quantities):
         for k, q in enumerate(quantities):
             for j, (est, colour) in enumerate(styles):
                 y = d[(d.quantity == q) & (d.estimator == est)][column]
@@ -91,22 +121,25 @@ def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
                 ax.scatter(x, y, s=9, color=colour, alpha=0.6, label=ESTIMATORS[est] if k == 0 else None)
         ax.set_xticks(range(len(quantities)), quantities, rotation=30, ha="right")
 
-    for ax, kind in zip(axes[:2], KINDS):
-        d = z[z.kind == kind].assign(abs_z=lambda f: f.z.abs())
-        strip(ax, d, "abs_z")
-        ax.axhline(1, color="k", ls=":", lw=0.8)
-        ax.axhline(2, color="k", ls="--", lw=0.8)
-        ax.set_ylim(0, max(8.0, d.abs_z.max() * 1.05))
-        ax.set_title(f"{kind} replicas ({KINDS[kind]})")
-        ax.set_ylabel("|z| = |x_i - mean of the others| / combined se")
-    axes[0].legend(loc="upper left", fontsize=8)
-    strip(axes[2], points.assign(ratio=points.replica_sd / points.se), "ratio")
-    axes[2].axhline(1, color="k", lw=0.8)
-    axes[2].set_yscale("log")
-    axes[2].set_ylabel("trajectory replicas' sd / median reported se")
-    axes[2].set_title("per (version, window, theta): above 1, se too small")
+    for row, mode in zip(axes, MODES):
+        zm, pm = z[z["mode"] == mode], points[points["mode"] == mode]
+        quantities = sorted(zm.quantity.unique())
+        for ax, kind in zip(row[:2], KINDS):
+            d = zm[zm.kind == kind].assign(abs_z=lambda f: f.z.abs())
+            strip(ax, d, "abs_z", quantities)
+            ax.axhline(1, color="k", ls=":", lw=0.8)
+            ax.axhline(2, color="k", ls="--", lw=0.8)
+            ax.set_ylim(0, max(8.0, d.abs_z.max() * 1.05))
+            ax.set_title(f"{MODES[mode]}: {kind} replicas ({KINDS[kind]})", fontsize=10)
+            ax.set_ylabel("|z| = |x_i - mean of the others| / combined se")
+        row[0].legend(loc="upper left", fontsize=8)
+        strip(row[2], pm.assign(ratio=pm.replica_sd / pm.se), "ratio", quantities)
+        row[2].axhline(1, color="k", lw=0.8)
+        row[2].set_yscale("log")
+        row[2].set_ylabel("trajectory replicas' sd / median reported se")
+        row[2].set_title(f"{MODES[mode]}: per point (above 1: se too small)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
 
 
 def _fmt(x, digits=2):
@@ -120,7 +153,7 @@ def coverage_table(z: pd.DataFrame, by: list[str]) -> list[str]:
              "| " + " | ".join("---" for _ in range(len(by) + 7)) + " |"]
     for key, g in z.groupby(by):
         key = key if isinstance(key, tuple) else (key,)
-        cells = [str(k) for k in key]
+        cells = [f"{k:g}" if isinstance(k, float) else str(k) for k in key]
         before, after = g[g.estimator == "plateau"].z, g[g.estimator == "fixed"].z
         cells.append(str(len(after)))
         for zz in (before, after):
@@ -131,128 +164,139 @@ def coverage_table(z: pd.DataFrame, by: list[str]) -> list[str]:
 
 def confirmed_table(points: pd.DataFrame, quantities: list[str]) -> list[str]:
     """Per point: the scatter of trajectory replicas against the median reported se before and after."""
-    lines = ["| version | window [s] | theta [deg] | quantity | replica sd | median se before | median se after "
-             "| v_top: effective samples (median) |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| mode | version | window | step | quantity | replica sd | median se before | median se after "
+             "| sd / se after | reference series: effective samples (median) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     p = points[points.quantity.isin(quantities)]
-    for key, g in p.groupby(["version", "window_s", "theta_deg", "quantity"]):
+    for key, g in p.groupby(["mode", "version", "window", "step", "quantity"]):
         before, after = (g[g.estimator == e].iloc[0] for e in ("plateau", "fixed"))
-        lines.append(f"| {key[0]} | {key[1]:g} | {key[2]:g} | {key[3]} | {after.replica_sd:.3g} "
-                     f"| {before.se:.3g} | {after.se:.3g} | {after.v_top_n_effective:.1f} |")
+        lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]:g} | {key[4]} | {after.replica_sd:.3g} "
+                     f"| {before.se:.3g} | {after.se:.3g} | {after.replica_sd / after.se:.2f} "
+                     f"| {after.ref_n_effective:.0f} |")
     return lines
 
 
-def _line(g: pd.DataFrame) -> str:
+def line(g: pd.DataFrame) -> str:
     zz = g.z
     return (f"rms z {np.sqrt(np.mean(zz**2)):.2f}, {100 * (zz.abs() < 2).mean():.0f} % within 2 se, "
             f"max abs z {zz.abs().max():.1f} (n = {len(zz)})")
 
 
-def _range(df: pd.DataFrame, window_s: float) -> str:
-    d = df[(df.window_s == window_s) & (df.quantity == "v_top_mean") & (df.estimator == "fixed")]
-    med = d.groupby(["version", "theta_deg"]).v_top_n_effective.median()
-    return f"{med.min():.0f}-{med.max():.0f}"
+def run_minutes(df: pd.DataFrame, column: str) -> float:
+    return df.groupby(["window", "version", "seed", "kick"])[column].first().sum() / 60
 
 
-def findings(df: pd.DataFrame, traj: pd.DataFrame) -> list[str]:
-    before, after = traj[traj.estimator == "plateau"], traj[traj.estimator == "fixed"]
-    r = df[(df.kick > 0) & (df.quantity == "v_top_mean") & (df.estimator == "fixed")].v_top_increment_corr
-    rel = after[after.reliable.astype(bool)]
-    unrel = after[~after.reliable.astype(bool)]
+def provenance(everything: pd.DataFrame, wall_source: Path) -> list[str]:
+    wall, le = (everything[everything["mode"] == m] for m in MODES)
+    stale = wall_source == WALL_STALE
+    cpu = "" if stale else f" ({run_minutes(wall, 'run_cpu_s'):.0f} CPU minutes)"
     return [
-        "## What this shows",
-        "",
-        "- The nudged runs are independent of the unperturbed one by the averaging window: their V_top increments",
-        f"  correlate with r = {r.mean():+.3f} on average (largest |r| {r.abs().max():.2f}; "
-        "1.0 at the start of the spin-up).",
-        f"- Trajectory replicas, every quantity, window and version: before {_line(before)}; "
-        f"after {_line(after)}.",
-        f"- Windows whose top-body series holds its own error (`blocking.mean_error(v_top).reliable`): {_line(rel)}."
-        if len(rel) else "- No window's top-body series held 10 effective samples.",
-        f"- Windows that do not: {_line(unrel)}." if len(unrel) else "",
-        f"- The quick level's 300 s window holds {_range(df, 300.0)} effective samples of V_top (median per point):",
-        "  its errors are right on average but each rests on few degrees of freedom; where a window drifts",
-        "  (version A, the top body accelerating through it) the drift inflates the error, so those are",
-        "  conservative. Windows the estimator calls reliable are covered a little less well (rms z above 1",
-        "  for V_top and I): among windows of a few correlation times, those whose correlation time came out",
-        "  short by chance are the ones that look reliable. At 1200 s coverage holds (table below).",
-        "- Pack replicas also differ by their floe sets (phi, V_top and I most): a single floe set's point carries",
-        "  that finite-size scatter on top of its time-average error; only pack replicas measure it.",
-        "- On AR(1) series of known variance of the mean (tests/test_blocking.py, 600 replicas each), +- 1.96 se",
-        "  covers 91-95 % of the means after (median se 1.0-1.2x the true one), 66-83 % before, on windows of",
-        "  5-21 effective samples n / (2 tau_int) (n = 30 and 400); 94-96 % after on long ones (n = 4096).",
+        "Made by `make bench-replicas` (`nice .venv/bin/python bench/replicas/run.py --kicks 3`, then",
+        "`.venv/bin/python bench/replicas/report.py`), one LAMMPS run at a time on one core of the project's",
+        "2-core machine while other jobs shared it: Lees-Edwards cell "
+        f"{le.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(le, 'run_wall_s'):.0f} "
+        f"minutes of wall time ({run_minutes(le, 'run_cpu_s'):.0f} CPU minutes); wall cell "
+        f"{wall.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(wall, 'run_wall_s'):.0f} "
+        f"minutes of wall time{cpu}.",
+        *(["",
+           "**The wall rows predate the present code** (`before/results_wall.csv`, made at commit 969ccb8): since",
+           "then the preparation compresses frictionless before switching friction on and may relax its free",
+           "height (other packs), the blow-up guard checks overlaps and energy every 2 contact times (a",
+           "round-off-level change of the trajectories), wall rows carry a `steady` flag with a minimum of 10",
+           "effective samples of V_top, and the drift test uses the window's trend. None of these changes the",
+           "standard-error estimator (floerheo/blocking.py), so the coverage should hold; the values of every",
+           "point move with the new packs."] if stale else []),
     ]
 
 
-def readme(everything: pd.DataFrame, z: pd.DataFrame) -> list[str]:
-    df = flowing(everything)
-    traj = z[z.kind == "trajectory"]
-    runs = everything.groupby(["window_s", "version", "seed", "kick", "theta_deg"]).quasi_static.first()
-    jammed = ", ".join(f"{v} {w:g} s theta {t:g} deg pack {s} nudge {k}" for (w, v, s, k, t) in runs[runs].index)
+def setup(everything: pd.DataFrame) -> list[str]:
+    wall, le = (everything[everything["mode"] == m] for m in MODES)
     return [
-        "# Do the reported standard errors cover the scatter of replicas?",
-        "",
-        "Made by `make bench-replicas` (`nice .venv/bin/python bench/replicas/run.py --kicks 3`, then",
-        "`.venv/bin/python bench/replicas/report.py`), one LAMMPS run at a time on the project's 2-core machine:",
-        f"{everything.groupby(['window_s', 'version', 'seed', 'kick']).run_wall_s.first().sum() / 60:.0f} minutes "
-        "of wall time for the shear runs, one at a time, while other jobs shared the machine.",
-        "",
         "**Set-up.** The default config's floe set alpha = 1.2, beta = 20 m (S_tot = 400^2 m^2, d_min = 6 m,",
-        f"{int(df.n_floes.min())}-{int(df.n_floes.max())} floes), p = 6 kPa, quick fidelity "
-        "(stiffness number 800, dt = 0.02 t_c,",
-        "spin-up 100 s), theta 24, 27, 30 deg in one run, where this cell flows. Windows per theta step:",
-        "300 s (the quick level's) on 4 packs, 150 s on 2 packs (versions A and B), 1200 s on 2 packs (B only: in A",
-        "the top body accelerates without bound at these angles). Replicas:",
-        "- **trajectory**: each pack run unperturbed and with every floe moved by 1e-9 of its diameter, 3 times",
-        "  (round-off level; the chaotic flow decorrelates the runs within the spin-up). They share their",
-        "  expected values exactly, so their scatter is what a time average's standard error must cover;",
+        f"{int(everything.n_floes.min())}-{int(everything.n_floes.max())} floes), p = 6 kPa, quick fidelity "
+        "(stiffness number 800, dt = 0.02 t_c), versions A and B, the packs shared by both modes.",
+        "- **wall cell**: spin-up 100 s, theta 24, 27, 30 deg in one run, where this cell flows. Windows per",
+        "  theta step: 300 s (the quick level's) on 4 packs, 150 s on 2 packs (versions A and B), 1200 s on 2",
+        "  packs (B only: in A the top body accelerates without bound at these angles). Windows that jammed",
+        "  (quasi-static) are left out, as the fits leave them out.",
+        "- **Lees-Edwards cell** (inputs/shear_lees_edwards.lmp): target I = "
+        + ", ".join(f"{i:g}" for i in sorted(le.step.unique()))
+        + " in one run (the demo's range), spin-up strain 1 and at least 3 feedback times, window of strain 2 (the",
+        "  demo's) in versions A and B: trajectory replicas on 4 packs, pack replicas on 8; window of strain 0.5",
+        "  in version A on 2 packs. Quantities: mu, p^c, tau^c, the held pressure -sigma_22 / p_target (no",
+        "  reported se: the bench takes blocking.block_standard_error of its series), phi, I and the measured",
+        "  layer rate gamma_dot_layer (the imposed gamma_dot has no error). All windows count; the `fit rows`",
+        "  split keeps the steady, usable ones that the fits take.",
+        "",
+        "Replicas:",
+        f"- **trajectory**: each pack run unperturbed and with every floe moved by 1e-9 of its diameter "
+        f"({wall.kick.max()} times in the wall cell, {le.kick.max()} in the Lees-Edwards cell; round-off level,",
+        "  the chaotic flow decorrelates the runs within the spin-up). They share their expected values exactly,",
+        "  so their scatter is what a time average's standard error must cover;",
         "- **pack**: the unperturbed runs of independent floe sets and packs (fsd.seed). These also differ by the",
         "  sample of floe sizes (n_floes, d_a, phi), which no time average's error contains: shown for scale.",
         "",
-        "Each run is reduced twice (floerheo/reduce.py): **before**, with the earlier estimator, the plateau of the",
-        "blocking curve; **after**, with floerheo/blocking.py (integrated autocorrelation time with an automatic",
-        "window, corrected for the bias of the subtracted mean, scaled by Student's t for its degrees of freedom).",
-        "z of replica i: (x_i - mean of the other replicas) / sqrt(se_i^2 + sum_j!=i se_j^2 / (R-1)^2), standard",
-        "normal when the se are right: rms z = 1, 95 % within 2 se. Windows that jammed (quasi-static) are left",
-        f"out, as the fits leave them out: {runs.sum()} of {runs.size} ({jammed or 'none'}).",
-        "",
-        "![|z| of every replica, before and after](coverage.png)",
-        "",
-        *findings(df, traj),
-        "",
-        "## Coverage, all quantities together",
-        "",
-        "Quantities: " + ", ".join(f"`{q}`" for q in sorted(df.quantity.unique())) + ".",
-        "",
-        *coverage_table(z, ["kind", "version", "window_s"]),
-        "",
-        "## Trajectory replicas per quantity",
-        "",
-        *coverage_table(traj, ["quantity"]),
-        "",
-        "## By whether the window holds its own error (trajectory replicas)",
-        "",
-        "`v_top reliable`: blocking.mean_error of the top-body series found its window and counts >= "
-        "10 effective samples.",
-        "",
-        *coverage_table(traj.assign(v_top_reliable=traj.reliable.map({True: "yes", False: "no"})),
-                        ["v_top_reliable", "quantity"]),
-        "",
-        "## The standard error that replicas confirm",
-        "",
-        "Replica sd: the scatter of one pack's trajectory replicas, pooled over packs (4 runs a pack; its own",
-        "relative uncertainty is ~25-40 %).",
-        "",
-        *confirmed_table(pooled_scatter(df), ["mu", "inertial_number", "v_top_mean"]),
+        "Each run is reduced twice (floerheo/reduce.py, floerheo/lees_edwards.py): **before**, with the earlier",
+        "estimator, the plateau of the blocking curve; **after**, with floerheo/blocking.py (integrated",
+        "autocorrelation time with an automatic window, corrected for the bias of the subtracted mean, scaled by",
+        "Student's t for its degrees of freedom): the se that rheology.csv reports. z of replica i:",
+        "(x_i - mean of the other replicas) / sqrt(se_i^2 + sum_j!=i se_j^2 / (R-1)^2), standard normal when the",
+        "se are right: rms z = 1, 95 % within 2 se. The reference series of a window (how many effective samples",
+        "it holds, whether `blocking.mean_error(...).reliable`) is V_top in the wall cell, the shear stress in the",
+        "Lees-Edwards cell.",
     ]
 
 
+def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame, wall_source: Path) -> list[str]:
+    traj = z[(z.kind == "trajectory") & (z.estimator == "fixed")]
+    nudged = everything[(everything.kick > 0) & (everything.estimator == "fixed")]
+    out = ["# Do the reported standard errors cover the scatter of replicas?", "",
+           *provenance(everything, wall_source), "", *setup(everything), "",
+           "![|z| of every replica, before and after, per mode](coverage.png)", "",
+           "## What this shows", ""]
+    for mode in MODES:
+        t, r = traj[traj["mode"] == mode], nudged[nudged["mode"] == mode].ref_increment_corr
+        out.append(f"- {MODES[mode]}, trajectory replicas, every quantity and window, after: {line(t)}; "
+                   f"before: {line(z[(z.kind == 'trajectory') & (z.estimator == 'plateau') & (z['mode'] == mode)])}. "
+                   f"Nudged runs' increments of the reference series correlate with the unperturbed run's "
+                   f"by r = {r.mean():+.3f} on average (largest |r| {r.abs().max():.2f}).")
+    out += [*FINDINGS, "",
+            "## Coverage, all quantities together", "",
+            *coverage_table(z, ["mode", "kind", "version", "window"]), "",
+            "## Trajectory replicas per quantity", "",
+            *coverage_table(z[z.kind == "trajectory"], ["mode", "quantity"]), "",
+            "## Lees-Edwards trajectory replicas per target I (window of strain 2)", "",
+            *coverage_table(z[(z.kind == "trajectory") & (z["mode"] == "lees_edwards") & (z.window == "strain 2")],
+                            ["step", "quantity"]), "",
+            "## Lees-Edwards: the fits' rows (steady and usable) against the others (trajectory replicas)", "",
+            *coverage_table(z[(z.kind == "trajectory") & (z["mode"] == "lees_edwards")]
+                            .assign(fit_row=lambda f: f.fit_row.map({True: "yes", False: "no"})), ["fit_row", "quantity"]),
+            "",
+            "## By whether the window holds its own error (trajectory replicas)", "",
+            "`reliable`: blocking.mean_error of the reference series (V_top; Lees-Edwards: the shear stress) found",
+            "its window and counts >= 10 effective samples.", "",
+            *coverage_table(z[z.kind == "trajectory"].assign(reliable=lambda f: f.reliable.map({True: "yes", False: "no"})),
+                            ["mode", "reliable", "quantity"]), "",
+            "## The standard error that replicas confirm", "",
+            "Replica sd: the scatter of one pack's trajectory replicas, pooled over packs (4 runs a pack in the wall",
+            "cell, 5 in the Lees-Edwards cell; its own relative uncertainty is ~20-40 %).", "",
+            *confirmed_table(points, ["mu", "inertial_number", "v_top_mean", "p_c_Pa", "sigma_22_over_p", "phi"])]
+    return out
+
+
+# What the numbers above say, read by eye from the tables (rerun report.py: the tables are regenerated,
+# this reading is not).
+FINDINGS: list[str] = []
+
+
 def main():
-    everything = pd.read_csv(HERE / "results.csv")
-    df = flowing(everything)
-    z = z_scores(df)
-    figure(z, pooled_scatter(df), HERE / "coverage.png")
-    summary(z).to_csv(HERE / "summary.csv", index=False)
-    write_markdown(HERE, readme(everything, z))
+    wall_source = next(p for p in WALL_SOURCES if p.exists())
+    everything = pd.concat([wall_rows(wall_source), le_rows(LE_SOURCE)], ignore_index=True)
+    z = z_scores(everything)
+    points = pooled_scatter(everything)
+    figure(z, points, HERE / "coverage.png")
+    summary(z).to_csv(HERE / "summary.csv", index=False, float_format="%.4g")
+    write_markdown(HERE, readme(everything, z, points, wall_source))
 
 
 if __name__ == "__main__":

@@ -1,20 +1,25 @@
 """Do the reported standard errors cover the scatter of independent replicas?
 
 Replicas of one small shear cell (the default config's floe set alpha 1.2,
-beta 20 m, ~280 floes, p = 6 kPa, quick fidelity, versions A and B, theta 24,
-27 and 30 deg, where this cell flows), for the windows of STUDY:
+beta 20 m, ~280 floes, p = 6 kPa, quick fidelity, versions A and B), in both
+shear modes: the wall cell at theta 24, 27 and 30 deg, where it flows, for the
+windows of STUDY, and the Lees-Edwards cell at target I = 0.05, 0.4 and 2 (the
+demo's range) for the window strains of LE_STUDY:
   - trajectory replicas: the same prepared pack, its floe positions nudged by
     1e-9 of their diameters (round-off level; the flow is chaotic, so the runs
-    decorrelate within the spin-up), --kicks of them plus the unperturbed run;
+    decorrelate within the spin-up), --kicks of them (wall; Lees-Edwards: LE_STUDY)
+    plus the unperturbed run;
   - pack replicas: new floe sets and packs (fsd.seed).
 Every run is reduced twice, with the standard error of floerheo/blocking.py and
 with the earlier plateau rule of the blocking curve (plateau_standard_error), so the two
 can be compared on the same numbers. Runs are kept under work/ and skipped when
 already there (the script resumes); one LAMMPS run at a time, on one core.
-Results: results.csv (one row per run, theta step, quantity and estimator);
-report.py turns them into README.md and coverage.png.
+Results: results_wall.csv and results_lees_edwards.csv, one row per run, step,
+quantity and estimator, appended as each run finishes; a rerun skips the runs they
+hold. report.py turns them into README.md and coverage.png.
 
-    nice .venv/bin/python bench/replicas/run.py [--kicks 3]     (make bench-replicas)
+    nice .venv/bin/python bench/replicas/run.py [--kicks 3] [--modes wall lees_edwards]
+                                                                (make bench-replicas)
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import argparse
 import contextlib
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -31,9 +37,9 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import make_cfg, prepared, timed_shear  # noqa: E402
+from common import cpu_seconds, make_cfg, prepared, timed_shear  # noqa: E402
 
-from floerheo import blocking, config, dumps, reduce  # noqa: E402
+from floerheo import blocking, config, dumps, lees_edwards, reduce  # noqa: E402
 
 WORK = HERE / "work"
 ALPHA, BETA, PRESSURE = 1.2, 20.0, 6000.0
@@ -111,16 +117,16 @@ def window_series(run_dir: Path) -> dict[int, np.ndarray]:
     return {k: w.v_top_m_s.to_numpy() for k, w in ts[ts.phase == 1].groupby("theta_index")}
 
 
-def run_one(seed: int, kick: int, version: str, window_s: float) -> pd.DataFrame:
+def run_one(window_s: float, version: str, seed: int, kick: int) -> pd.DataFrame:
     """Reduced rows of one run (both estimators); the run itself only when not yet done."""
     cfg = cfg_for(seed, window_s)
     pack = pack_dir(seed, kick, window_s)
     out = WORK / "runs" / f"window{window_s:g}" / f"version{version}" / f"seed{seed}_kick{kick}"
     if not (out / "done.json").exists():
         run = timed_shear(cfg, pack, out, config.RunGroup(ALPHA, BETA, PRESSURE, version))
-        (out / "done.json").write_text(json.dumps({"wall_s": run["wall_s"]}))
+        (out / "done.json").write_text(json.dumps({"wall_s": run["wall_s"], "cpu_s": cpu_seconds(run["log"])}))
     info = json.loads((pack / "fsd.json").read_text())
-    wall_s = json.loads((out / "done.json").read_text())["wall_s"]
+    done = json.loads((out / "done.json").read_text())
     # How many correlation times the top-body series holds in each window, and whether a
     # nudged run has left the unperturbed one: correlation of their V_top increments (0: independent).
     v_top = window_series(out)
@@ -140,7 +146,7 @@ def run_one(seed: int, kick: int, version: str, window_s: float) -> pd.DataFrame
                              "quantity": q, "estimator": estimator, "value": r[q], "se": r[se],
                              "v_top_tau_int_s": err.tau_int * window_s / err.n, "v_top_n_effective": err.n_effective,
                              "v_top_reliable": err.reliable, "v_top_increment_corr": corr[r.theta_index],
-                             "run_wall_s": wall_s})
+                             "run_wall_s": done["wall_s"], "run_cpu_s": done["cpu_s"]})
     return pd.DataFrame(rows)
 
 
@@ -152,19 +158,118 @@ STUDY = [(300.0, ("A", "B"), 4), (150.0, ("A", "B"), 2), (1200.0, ("B",), 2)]
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--kicks", type=int, default=3, help="perturbed trajectories per pack, besides the unperturbed run")
+    ap.add_argument("--kicks", type=int, default=3,
+                    help="wall mode: perturbed trajectories per pack, besides the unperturbed run")
+    ap.add_argument("--modes", nargs="+", default=["wall", "lees_edwards"], choices=["wall", "lees_edwards"])
     args = ap.parse_args()
-    frames = []
-    for window_s, versions, packs in STUDY:
-        for version in versions:
-            for seed in range(1, packs + 1):
-                for kick in range(args.kicks + 1):
-                    frames.append(run_one(seed, kick, version, window_s))
-                    print(f"done: window {window_s:g} s, version {version}, pack {seed}, kick {kick}", flush=True)
-    results = pd.concat(frames, ignore_index=True)
-    results.to_csv(HERE / "results.csv", index=False, float_format="%.6g")
-    print(f"{len(results)} rows -> {HERE / 'results.csv'}")
+    if "lees_edwards" in args.modes:
+        run_lees_edwards()
+    if "wall" in args.modes:
+        run_wall(args.kicks)
 
+
+def run_missing(path: Path, keys: list[str], runs: list[tuple], run_fn) -> None:
+    """Run each of ``runs`` (values of ``keys``, the arguments of ``run_fn``) that the table at
+    ``path`` does not hold yet, and append its rows as soon as it ends (a rerun resumes)."""
+    have = set(pd.read_csv(path)[keys].itertuples(index=False, name=None)) if path.exists() else set()
+    for key in runs:
+        if key in have:
+            continue
+        rows = run_fn(*key)
+        rows.to_csv(path, mode="a", header=not path.exists(), index=False, float_format="%.6g")
+        print(f"done: {path.name}: " + ", ".join(f"{k} {v}" for k, v in zip(keys, key))
+              + f" ({rows.run_wall_s.iloc[0]:.0f} s)", flush=True)
+
+
+WALL_RESULTS = HERE / "results_wall.csv"
+WALL_KEYS = ["window_s", "version", "seed", "kick"]
+
+
+def run_wall(kicks: int) -> None:
+    """Every wall run of STUDY not yet in results_wall.csv (unperturbed runs first: a nudged run is
+    compared with its pack's unperturbed one)."""
+    runs = [(window_s, version, seed, kick) for window_s, versions, packs in STUDY for version in versions
+            for seed in range(1, packs + 1) for kick in range(kicks + 1)]
+    run_missing(WALL_RESULTS, WALL_KEYS, runs, run_one)
+
+
+# Lees-Edwards cell. Its steps are target inertial numbers (spin-up strain 1 and >= 3 feedback
+# times, then a window of lees_edwards.window_strain, the demo's 2 or a shorter one).
+LE_TARGETS = [0.05, 0.4, 2.0]
+LE_RESULTS = HERE / "results_lees_edwards.csv"
+LE_KEYS = ["window_strain", "version", "seed", "kick"]
+# (window strain, versions, packs with trajectory replicas, nudged runs per pack, packs in all):
+# packs beyond the trajectory ones are run unperturbed only, as pack replicas.
+LE_STUDY = [(2.0, ("A", "B"), 4, 4, 8), (0.5, ("A",), 2, 4, 2)]
+# (column of the reduced steps, its standard-error column); gamma_dot_per_s is imposed (se 0),
+# the layer rate measured; the held pressure -sigma_22/p has no reported se: its blocking se here.
+LE_QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "tau_c_Pa": "tau_c_se", "sigma_22_over_p": "sigma_22_over_p_se",
+                 "phi": "phi_se", "inertial_number": "inertial_number_se",
+                 "gamma_dot_layer_per_s": "gamma_dot_layer_se"}
+
+
+def le_cfg(seed: int, window_strain: float) -> dict:
+    return make_cfg(sweep=SWEEP, fsd={"seed": seed}, shear_mode="lees_edwards",
+                    lees_edwards={"inertial_numbers": LE_TARGETS, "window_strain": window_strain})
+
+
+def le_windows(run_dir: Path) -> dict[int, pd.DataFrame]:
+    """The averaging window of each rate step of a Lees-Edwards run, by rate index."""
+    cell = dumps.read_cell(run_dir / "cell.json")
+    ts = dumps.read_timeseries(run_dir / "timeseries.txt", dumps.lees_edwards_counts(cell).window_samples)
+    return {k: w for k, w in ts[ts.phase == 1].groupby("rate_index")}
+
+
+def le_run_one(window_strain: float, version: str, seed: int, kick: int) -> pd.DataFrame:
+    """Reduced rows of one Lees-Edwards run (both estimators); the run itself only when not yet done.
+    The reference series of a window (its error, how many correlation times it holds, and the
+    correlation of a nudged run's increments with the unperturbed run's) is the shear stress -P_xy."""
+    cfg = le_cfg(seed, window_strain)
+    pack = pack_dir(seed, kick, 300.0)
+    out = WORK / "runs" / "lees_edwards" / f"strain{window_strain:g}" / f"version{version}" / f"seed{seed}_kick{kick}"
+    if not (out / "done.json").exists():
+        t0 = time.perf_counter()
+        lees_edwards.run_shear(cfg, config.RunGroup(ALPHA, BETA, PRESSURE, version), pack / "floes.csv",
+                               pack / "fsd.json", pack / "prepared.data", out, out / "log.lammps")
+        (out / "done.json").write_text(json.dumps({"wall_s": time.perf_counter() - t0,
+                                                   "cpu_s": cpu_seconds((out / "log.lammps").read_text())}))
+    info = json.loads((pack / "fsd.json").read_text())
+    done = json.loads((out / "done.json").read_text())
+    h = cfg["floe"]["thickness_m"]
+    windows = le_windows(out)
+    ref = {k: -w.P_xy_Nm.to_numpy() / h for k, w in windows.items()}
+    errors = {k: blocking.mean_error(x) for k, x in ref.items()}
+    unperturbed = {k: -w.P_xy_Nm.to_numpy() / h for k, w in le_windows(out.with_name(f"seed{seed}_kick0")).items()}
+    corr = {k: np.corrcoef(*(np.diff(s[: min(x.size, unperturbed[k].size)]) for s in (x, unperturbed[k])))[0, 1]
+            if kick else 1.0 for k, x in ref.items()}
+    rows = []
+    for estimator in ("fixed", "plateau"):
+        with plateau_rule() if estimator == "plateau" else contextlib.nullcontext():
+            steps, _ = lees_edwards.reduce_run(out, info, cfg)
+            # -sigma_22 / p_target, the held pressure (sigma_22 = -P_yy / h)
+            steps["sigma_22_over_p_se"] = [blocking.block_standard_error(windows[k].P_yy_Nm.to_numpy() / h / PRESSURE)
+                                           for k in steps.theta_index]
+        for _, r in steps.iterrows():
+            k, err = r.theta_index, errors[r.theta_index]
+            for q, se in LE_QUANTITIES.items():
+                rows.append({"window_strain": window_strain, "version": version, "seed": seed, "kick": kick,
+                             "inertial_number_target": r.inertial_number_target, "steady": bool(r.steady),
+                             "usable": bool(r.usable), "n_floes": info["n_floes"], "quantity": q,
+                             "estimator": estimator, "value": r[q], "se": r[se],
+                             "ref_tau_int_s": err.tau_int * r.window_s / err.n, "ref_n_effective": err.n_effective,
+                             "ref_reliable": err.reliable, "ref_increment_corr": corr[k],
+                             "run_wall_s": done["wall_s"], "run_cpu_s": done["cpu_s"]})
+    return pd.DataFrame(rows)
+
+
+def run_lees_edwards() -> None:
+    """Every run of LE_STUDY not yet in results_lees_edwards.csv (unperturbed runs first)."""
+    runs = []
+    for window_strain, versions, trajectory_packs, kicks, packs in LE_STUDY:
+        for version in versions:
+            runs += [(window_strain, version, s, 0) for s in range(1, packs + 1)]
+            runs += [(window_strain, version, s, k) for s in range(1, trajectory_packs + 1) for k in range(1, kicks + 1)]
+    run_missing(LE_RESULTS, LE_KEYS, runs, le_run_one)
 
 if __name__ == "__main__":
     main()
