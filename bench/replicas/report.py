@@ -30,8 +30,7 @@ ESTIMATORS = {"plateau": "before: plateau of the blocking curve", "fixed": "afte
 KINDS = {"trajectory": "same pack, nudged floes", "pack": "new floe sets and packs"}
 MODES = {"wall": "wall cell (theta steps)", "lees_edwards": "Lees-Edwards cell (target I steps)"}
 WALL_STALE = HERE / "before" / "results_wall.csv"  # the wall rows of commit 969ccb8, before the present code
-# Where the wall rows come from: the present code's, else the stale ones (said so in the README).
-WALL_SOURCES = (HERE / "results_wall.csv", WALL_STALE)
+WALL_NEW = HERE / "results_wall.csv"  # the wall runs repeated with the present code (as far as they got)
 LE_SOURCE = HERE / "results_lees_edwards.csv"
 
 
@@ -109,16 +108,18 @@ def pooled_scatter(df: pd.DataFrame) -> pd.DataFrame:
 
 def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
     """One row per shear mode: |z| of trajectory and of pack replicas per quantity, before and
-    after, and the trajectory replicas' sd over the median reported se per point."""
+    after, and the trajectory replicas' sd over the median reported se per point (marker: the
+    window and step)."""
     styles = (("plateau", "tab:red"), ("fixed", "tab:blue"))
     fig, axes = plt.subplots(2, 3, figsize=(17, 9.5))
 
-    def strip(ax, d, column, quantities):
+    def strip(ax, d, column, quantities, marker="o", label=True):
         for k, q in enumerate(quantities):
             for j, (est, colour) in enumerate(styles):
                 y = d[(d.quantity == q) & (d.estimator == est)][column]
                 x = k + (j - 0.5) * 0.34 + np.random.default_rng(k).uniform(-0.09, 0.09, y.size)
-                ax.scatter(x, y, s=9, color=colour, alpha=0.6, label=ESTIMATORS[est] if k == 0 else None)
+                ax.scatter(x, y, s=12, color=colour, alpha=0.6, marker=marker,
+                           label=ESTIMATORS[est] if k == 0 and label else None)
         ax.set_xticks(range(len(quantities)), quantities, rotation=30, ha="right")
 
     for row, mode in zip(axes, MODES):
@@ -130,14 +131,20 @@ def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
             ax.axhline(1, color="k", ls=":", lw=0.8)
             ax.axhline(2, color="k", ls="--", lw=0.8)
             ax.set_ylim(0, max(8.0, d.abs_z.max() * 1.05))
-            ax.set_title(f"{MODES[mode]}: {kind} replicas ({KINDS[kind]})", fontsize=10)
+            ax.set_title(f"{MODES[mode]}:\n{kind} replicas ({KINDS[kind]})", fontsize=10)
             ax.set_ylabel("|z| = |x_i - mean of the others| / combined se")
         row[0].legend(loc="upper left", fontsize=8)
-        strip(row[2], pm.assign(ratio=pm.replica_sd / pm.se), "ratio", quantities)
+        unit = "deg" if mode == "wall" else "I ="
+        for (window, step), marker in zip(pm.groupby(["window", "step"]).groups, "ovs^Dp<>*hX"):
+            d = pm[(pm.window == window) & (pm.step == step)]
+            strip(row[2], d.assign(ratio=d.replica_sd / d.se), "ratio", quantities, marker, label=False)
+            row[2].scatter([], [], color="grey", marker=marker,
+                           label=f"{window}, {step:g} {unit}" if mode == "wall" else f"{window}, {unit} {step:g}")
         row[2].axhline(1, color="k", lw=0.8)
         row[2].set_yscale("log")
+        row[2].legend(fontsize=7, ncol=2, loc="upper right")
         row[2].set_ylabel("trajectory replicas' sd / median reported se")
-        row[2].set_title(f"{MODES[mode]}: per point (above 1: se too small)", fontsize=10)
+        row[2].set_title(f"{MODES[mode]}:\nper point, red before, blue after (above 1: se too small)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
 
@@ -186,10 +193,8 @@ def run_minutes(df: pd.DataFrame, column: str) -> float:
     return df.groupby(["window", "version", "seed", "kick"])[column].first().sum() / 60
 
 
-def provenance(everything: pd.DataFrame, wall_source: Path) -> list[str]:
+def provenance(everything: pd.DataFrame) -> list[str]:
     wall, le = (everything[everything["mode"] == m] for m in MODES)
-    stale = wall_source == WALL_STALE
-    cpu = "" if stale else f" ({run_minutes(wall, 'run_cpu_s'):.0f} CPU minutes)"
     return [
         "Made by `make bench-replicas` (`nice .venv/bin/python bench/replicas/run.py --kicks 3`, then",
         "`.venv/bin/python bench/replicas/report.py`), one LAMMPS run at a time on one core of the project's",
@@ -197,15 +202,17 @@ def provenance(everything: pd.DataFrame, wall_source: Path) -> list[str]:
         f"{le.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(le, 'run_wall_s'):.0f} "
         f"minutes of wall time ({run_minutes(le, 'run_cpu_s'):.0f} CPU minutes); wall cell "
         f"{wall.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(wall, 'run_wall_s'):.0f} "
-        f"minutes of wall time{cpu}.",
-        *(["",
-           "**The wall rows predate the present code** (`before/results_wall.csv`, made at commit 969ccb8): since",
-           "then the preparation compresses frictionless before switching friction on and may relax its free",
-           "height (other packs), the blow-up guard checks overlaps and energy every 2 contact times (a",
-           "round-off-level change of the trajectories), wall rows carry a `steady` flag with a minimum of 10",
-           "effective samples of V_top, and the drift test uses the window's trend. None of these changes the",
-           "standard-error estimator (floerheo/blocking.py), so the coverage should hold; the values of every",
-           "point move with the new packs."] if stale else []),
+        "minutes of wall time (at commit 969ccb8).",
+        "",
+        "**The wall rows predate the present code** (`before/results_wall.csv`, made at commit 969ccb8). Since",
+        "then: the wall reduction takes its control volume from the force-weighted contact lines (p^c, tau^c,",
+        "phi move), I from the layer's velocity gradient and the truncated d_a (its se now from the layer rate's",
+        "series, not V_top's), the preparation compresses frictionless before switching friction on and may relax",
+        "its free height (other packs), the blow-up guard and the checkpoints run inside the deck (round-off-level",
+        "changes of the trajectories), and wall rows carry a `steady` flag. The standard-error estimator",
+        "(floerheo/blocking.py) is the same, so the coverage of V_top, gamma_dot = V_top / L_x2, p^c, tau^c and mu",
+        "should carry over; that of I and phi rests on other series now, which the old rows do not test. ",
+        "Part of the wall study was repeated with the present code: last section.",
     ]
 
 
@@ -221,9 +228,10 @@ def setup(everything: pd.DataFrame) -> list[str]:
         "  (quasi-static) are left out, as the fits leave them out.",
         "- **Lees-Edwards cell** (inputs/shear_lees_edwards.lmp): target I = "
         + ", ".join(f"{i:g}" for i in sorted(le.step.unique()))
-        + " in one run (the demo's range), spin-up strain 1 and at least 3 feedback times, window of strain 2 (the",
-        "  demo's) in versions A and B: trajectory replicas on 4 packs, pack replicas on 8; window of strain 0.5",
-        "  in version A on 2 packs. Quantities: mu, p^c, tau^c, the held pressure -sigma_22 / p_target (no",
+        + " in one run (the demo's range), spin-up strain 1 and at least 3 feedback times tau_p, window of",
+        "  strain 2 (the demo's) in versions A and B: trajectory replicas on 4 packs, pack replicas on 8; and",
+        "  I = 2 alone with a window of strain 40 (10 tau_p) in version A on 2 packs, to measure a longer window.",
+        "  Quantities: mu, p^c, tau^c, the held pressure -sigma_22 / p_target (no",
         "  reported se: the bench takes blocking.block_standard_error of its series), phi, I and the measured",
         "  layer rate gamma_dot_layer (the imposed gamma_dot has no error). All windows count; the `fit rows`",
         "  split keeps the steady, usable ones that the fits take.",
@@ -242,16 +250,16 @@ def setup(everything: pd.DataFrame) -> list[str]:
         "Student's t for its degrees of freedom): the se that rheology.csv reports. z of replica i:",
         "(x_i - mean of the other replicas) / sqrt(se_i^2 + sum_j!=i se_j^2 / (R-1)^2), standard normal when the",
         "se are right: rms z = 1, 95 % within 2 se. The reference series of a window (how many effective samples",
-        "it holds, whether `blocking.mean_error(...).reliable`) is V_top in the wall cell, the shear stress in the",
-        "Lees-Edwards cell.",
+        "it holds, whether `blocking.mean_error(...).reliable`) is V_top in the wall cell, the packing fraction in",
+        "the Lees-Edwards cell (its slowest series: it follows the height loop).",
     ]
 
 
-def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame, wall_source: Path) -> list[str]:
+def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame) -> list[str]:
     traj = z[(z.kind == "trajectory") & (z.estimator == "fixed")]
     nudged = everything[(everything.kick > 0) & (everything.estimator == "fixed")]
     out = ["# Do the reported standard errors cover the scatter of replicas?", "",
-           *provenance(everything, wall_source), "", *setup(everything), "",
+           *provenance(everything), "", *setup(everything), "",
            "![|z| of every replica, before and after, per mode](coverage.png)", "",
            "## What this shows", ""]
     for mode in MODES:
@@ -268,12 +276,16 @@ def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame, wall
             "## Lees-Edwards trajectory replicas per target I (window of strain 2)", "",
             *coverage_table(z[(z.kind == "trajectory") & (z["mode"] == "lees_edwards") & (z.window == "strain 2")],
                             ["step", "quantity"]), "",
+            "## Lees-Edwards at I = 2: the demo's window (strain 2, 0.5 feedback times) against strain 40 (10)", "",
+            "Trajectory replicas of the same two packs (version A, packs 1 and 2, 5 runs each).", "",
+            *coverage_table(z[(z.kind == "trajectory") & (z["mode"] == "lees_edwards") & (z.version == "A")
+                              & (z.step == 2.0) & z.seed.isin([1, 2])], ["window", "quantity"]), "",
             "## Lees-Edwards: the fits' rows (steady and usable) against the others (trajectory replicas)", "",
             *coverage_table(z[(z.kind == "trajectory") & (z["mode"] == "lees_edwards")]
                             .assign(fit_row=lambda f: f.fit_row.map({True: "yes", False: "no"})), ["fit_row", "quantity"]),
             "",
             "## By whether the window holds its own error (trajectory replicas)", "",
-            "`reliable`: blocking.mean_error of the reference series (V_top; Lees-Edwards: the shear stress) found",
+            "`reliable`: blocking.mean_error of the reference series (V_top; Lees-Edwards: phi) found",
             "its window and counts >= 10 effective samples.", "",
             *coverage_table(z[z.kind == "trajectory"].assign(reliable=lambda f: f.reliable.map({True: "yes", False: "no"})),
                             ["mode", "reliable", "quantity"]), "",
@@ -286,17 +298,83 @@ def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame, wall
 
 # What the numbers above say, read by eye from the tables (rerun report.py: the tables are regenerated,
 # this reading is not).
-FINDINGS: list[str] = []
+FINDINGS = [
+    "- **Lees-Edwards, what holds**: the se that rheology.csv reports for mu, tau^c, p^c and I cover the",
+    "  scatter of trajectory replicas at every target I and in both versions (rms z 0.5-1.4 per version and I,",
+    "  85-100 % within 2 se; tables below). mu, the fitted quantity: rms z 0.99, 97 % within 2 se. p^c and the",
+    "  held pressure -sigma_22 / p are covered with room (rms z 0.74 and 0.48; sd / se 0.2-0.65 for",
+    "  -sigma_22 / p): the height loop is an integral feedback that pins the window's mean of sigma_22 more",
+    "  tightly than its fluctuations suggest, and blocking.py credits no anticorrelation (tau_int >= 1/2).",
+    "- **Lees-Edwards, what does not hold**: phi at I = 2 (rms z 1.88, 70 % within 2 se; version A 2.11 and",
+    "  55 %, sd / se 1.9) and the layer rate gamma_dot_layer at I = 0.4 (rms z 1.72, 78 %; version A 2.11, 65 %).",
+    "  Both follow the box-height loop, whose time tau_p = 2 inertial times is ~40 s on these packs, and the",
+    "  demo's window of strain 2 lasts 1 / I loop times (20 at I = 0.05, 2.5 at 0.4, 0.5 at 2): at I >= 0.4 the",
+    "  autocorrelation of phi and of the layer rate has not decayed within a quarter of the window in 55-100 %",
+    "  of the windows (`blocking.mean_error(x).decayed` false, so `reliable` false), and the estimator sums a",
+    "  truncated tau_int. The t-scaling for few degrees of freedom does not make up for a correlation the",
+    "  window cannot see. I itself stays covered (its se adds half the pressure's relative error).",
+    "- **The remedy measured**: at I = 2 a window of 10 loop times (strain 40, table below) brings phi from",
+    "  rms z 2.41 (50 % within 2 se) to 0.67 (100 %) and the layer rate from 1.81 to 0.50 on the same two packs,",
+    "  every quantity within 2 se (n = 10 each; these runs start at I = 2 from the prepared pack, spin-up 3",
+    "  loop times as in the demo). A change of the estimator is no substitute: on the strain-2 runs' own",
+    "  series, letting blocking.mean_error sum up to half the window (min_blocks = 2 instead of 4) helps in",
+    "  version A (rms z of phi at I = 2 2.1 -> 1.4, of the rate at I = 0.4 2.1 -> 1.5) and hurts in B (phi at",
+    "  I = 2 1.6 -> 2.1; a probe on the runs' series, not in the tables): no estimator sees a correlation",
+    "  longer than its window.",
+    "- **Proposed, not applied**: (1) a floor on the Lees-Edwards window in loop times,",
+    "  window = max(window_strain / gamma_dot, m tau_p) with a config key `lees_edwards.window_feedback_times`",
+    "  beside `spinup_feedback_times` (lees_edwards.py, the deck's n_window, the pre-flight's cost), m = 10 as",
+    "  measured here; on the demo's targets 0.05-2 it lengthens the simulated time of a run 1.55x (m = 5,",
+    "  untested: 1.21x), the cost falling on the fast rates, whose steps are the cheap ones. (2) Until then, a",
+    "  Lees-Edwards row should carry the effective samples of phi (`phi_n_effective`, as wall rows carry",
+    "  `v_top_n_effective`) and report its phi and layer-rate se as not reliable where",
+    "  `blocking.mean_error(phi).reliable` is false. That flag alone does not sort the covered from the",
+    "  uncovered windows here (phi covered no better where it is true: rms z 1.40 against 1.26), so it is a",
+    "  warning, not a correction; no correction factor is proposed: the shortfall grows with 1 / I.",
+    "- **Pack replicas** (8 floe sets): the time-average se also cover the scatter between floe sets for mu,",
+    "  tau^c, p^c and I (rms z 0.4-1.2), not for phi (rms z 1.2-2.4: the floe-size sample sets the packing",
+    "  fraction) nor for the layer rate at I = 2: a phi of one floe set carries a finite-size scatter beyond",
+    "  its error bar, as in the wall cell.",
+    "- The nudged runs are independent of the unperturbed one by the window: their increments of the shear",
+    "  stress (hundreds of effective samples) correlate by r = 0.00 on average, |r| <= 0.41; those of phi",
+    "  (3-15 effective samples, the reference series of the tables) scatter symmetrically about 0 (-0.57 to",
+    "  +0.68 at I = 2), as two independent slow series do.",
+    "- One run (version A, pack 2, nudge 2) tripped the blow-up guard in its I = 2 spin-up (kinetic energy",
+    "  10-fold within 2 contact times while the cell height swung from 484 to 802 m); rerun, it resumed from",
+    "  the restart at the end of I = 0.4 and passed (a restart does not continue a trajectory bit for bit), so",
+    "  its I = 2 window comes from the resumed run and its wall time counts that part only.",
+    "- **Wall cell**: the se cover the trajectory scatter (rms z 0.81, 97 % within 2 se; details in the",
+    "  tables and in the first row of the figure, from the rows of commit 969ccb8; the repeated runs: last",
+    "  section).",
+]
+
+
+def rerun_section(stale: pd.DataFrame) -> list[str]:
+    """The wall runs repeated with the present code beside the same runs' stale rows."""
+    if not WALL_NEW.exists():
+        return []
+    new = wall_rows(WALL_NEW)
+    runs = ["window", "version", "seed", "kick"]
+    keys = new[runs].drop_duplicates()
+    same = stale.merge(keys, on=runs)
+    z_new, z_old = z_scores(new), z_scores(same)
+    n_runs = len(keys)
+    return ["## Wall cell: the runs repeated with the present code", "",
+            f"{n_runs} of the {stale.groupby(runs).ngroups} wall runs, repeated with the present code (results_wall.csv; "
+            f"{run_minutes(new, 'run_wall_s'):.0f} minutes of wall time, {run_minutes(new, 'run_cpu_s'):.0f} CPU "
+            "minutes), beside the same runs' rows of commit 969ccb8 (groups of fewer than 3 replicas left out).", "",
+            "Present code:", "", *coverage_table(z_new, ["kind", "version", "window"]), "",
+            "Commit 969ccb8, the same runs:", "", *coverage_table(z_old, ["kind", "version", "window"]), ""]
 
 
 def main():
-    wall_source = next(p for p in WALL_SOURCES if p.exists())
-    everything = pd.concat([wall_rows(wall_source), le_rows(LE_SOURCE)], ignore_index=True)
+    stale = wall_rows(WALL_STALE)
+    everything = pd.concat([stale, le_rows(LE_SOURCE)], ignore_index=True)
     z = z_scores(everything)
     points = pooled_scatter(everything)
     figure(z, points, HERE / "coverage.png")
     summary(z).to_csv(HERE / "summary.csv", index=False, float_format="%.4g")
-    write_markdown(HERE, readme(everything, z, points, wall_source))
+    write_markdown(HERE, readme(everything, z, points) + rerun_section(stale))
 
 
 if __name__ == "__main__":

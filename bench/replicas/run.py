@@ -4,7 +4,7 @@ Replicas of one small shear cell (the default config's floe set alpha 1.2,
 beta 20 m, ~280 floes, p = 6 kPa, quick fidelity, versions A and B), in both
 shear modes: the wall cell at theta 24, 27 and 30 deg, where it flows, for the
 windows of STUDY, and the Lees-Edwards cell at target I = 0.05, 0.4 and 2 (the
-demo's range) for the window strains of LE_STUDY:
+demo's range) and the window strains of LE_STUDY:
   - trajectory replicas: the same prepared pack, its floe positions nudged by
     1e-9 of their diameters (round-off level; the flow is chaotic, so the runs
     decorrelate within the spin-up), --kicks of them (wall; Lees-Edwards: LE_STUDY)
@@ -40,6 +40,7 @@ sys.path.insert(0, str(HERE.parent))
 from common import cpu_seconds, make_cfg, prepared, timed_shear  # noqa: E402
 
 from floerheo import blocking, config, dumps, lees_edwards, reduce  # noqa: E402
+from floerheo.lammps_run import LammpsError  # noqa: E402
 
 WORK = HERE / "work"
 ALPHA, BETA, PRESSURE = 1.2, 20.0, 6000.0
@@ -48,7 +49,8 @@ SWEEP = {"alpha": [ALPHA], "beta_m": [BETA], "pressure_Pa": [PRESSURE], "version
 KICK = 1e-9  # relative position perturbation of a trajectory replica (of each floe's diameter)
 # (column of the reduced steps, its standard-error column)
 QUANTITIES = {"v_top_mean": "v_top_se", "gamma_dot_per_s": "gamma_dot_se", "p_c_Pa": "p_c_se",
-              "tau_c_Pa": "tau_c_se", "mu": "mu_se", "inertial_number": "inertial_number_se", "phi": "phi_se"}
+              "tau_c_Pa": "tau_c_se", "mu": "mu_se", "inertial_number": "inertial_number_se", "phi": "phi_se",
+              "gamma_dot_layer_per_s": "gamma_dot_layer_se"}
 
 
 def plateau_standard_error(x, min_blocks: int = 8) -> float:
@@ -137,7 +139,7 @@ def run_one(window_s: float, version: str, seed: int, kick: int) -> pd.DataFrame
     rows = []
     for estimator in ("fixed", "plateau"):
         with plateau_rule() if estimator == "plateau" else contextlib.nullcontext():
-            steps, _ = reduce.reduce_run(out, info, cfg)
+            steps, _ = reduce.reduce_run(out, info, cfg, version=version)
         for _, r in steps.iterrows():
             err = errors[r.theta_index]
             for q, se in QUANTITIES.items():
@@ -161,46 +163,62 @@ def main():
     ap.add_argument("--kicks", type=int, default=3,
                     help="wall mode: perturbed trajectories per pack, besides the unperturbed run")
     ap.add_argument("--modes", nargs="+", default=["wall", "lees_edwards"], choices=["wall", "lees_edwards"])
+    ap.add_argument("--wall-packs", type=int, default=None, help="wall mode: at most this many packs per window")
     args = ap.parse_args()
     if "lees_edwards" in args.modes:
         run_lees_edwards()
     if "wall" in args.modes:
-        run_wall(args.kicks)
+        run_wall(args.kicks, args.wall_packs)
 
 
 def run_missing(path: Path, keys: list[str], runs: list[tuple], run_fn) -> None:
     """Run each of ``runs`` (values of ``keys``, the arguments of ``run_fn``) that the table at
-    ``path`` does not hold yet, and append its rows as soon as it ends (a rerun resumes)."""
+    ``path`` does not hold yet, and append its rows as soon as it ends (a rerun resumes). A run
+    that LAMMPS stops (the blow-up guard) is listed in failed_runs.csv with the reason, and skipped
+    on a rerun as well (it would resume into the same trajectory)."""
     have = set(pd.read_csv(path)[keys].itertuples(index=False, name=None)) if path.exists() else set()
+    if FAILED.exists():
+        failed = pd.read_csv(FAILED)
+        have |= set(failed[failed.table == path.name][keys].itertuples(index=False, name=None))
     for key in runs:
         if key in have:
             continue
-        rows = run_fn(*key)
+        label = ", ".join(f"{k} {v}" for k, v in zip(keys, key))
+        try:
+            rows = run_fn(*key)
+        except LammpsError as err:
+            reason = next((ln for ln in str(err).splitlines() if ln.startswith("ERROR")), str(err).splitlines()[0])
+            pd.DataFrame([{"table": path.name, **dict(zip(keys, key)), "reason": reason}]).to_csv(
+                FAILED, mode="a", header=not FAILED.exists(), index=False)
+            print(f"failed: {path.name}: {label}: {reason}", flush=True)
+            continue
         rows.to_csv(path, mode="a", header=not path.exists(), index=False, float_format="%.6g")
-        print(f"done: {path.name}: " + ", ".join(f"{k} {v}" for k, v in zip(keys, key))
-              + f" ({rows.run_wall_s.iloc[0]:.0f} s)", flush=True)
+        print(f"done: {path.name}: {label} ({rows.run_wall_s.iloc[0]:.0f} s)", flush=True)
 
 
+FAILED = HERE / "failed_runs.csv"
 WALL_RESULTS = HERE / "results_wall.csv"
 WALL_KEYS = ["window_s", "version", "seed", "kick"]
 
 
-def run_wall(kicks: int) -> None:
-    """Every wall run of STUDY not yet in results_wall.csv (unperturbed runs first: a nudged run is
-    compared with its pack's unperturbed one)."""
+def run_wall(kicks: int, max_packs: int | None = None) -> None:
+    """Every wall run of STUDY (on at most ``max_packs`` packs per window) not yet in results_wall.csv
+    (unperturbed runs first: a nudged run is compared with its pack's unperturbed one)."""
     runs = [(window_s, version, seed, kick) for window_s, versions, packs in STUDY for version in versions
-            for seed in range(1, packs + 1) for kick in range(kicks + 1)]
+            for seed in range(1, min(packs, max_packs or packs) + 1) for kick in range(kicks + 1)]
     run_missing(WALL_RESULTS, WALL_KEYS, runs, run_one)
 
 
 # Lees-Edwards cell. Its steps are target inertial numbers (spin-up strain 1 and >= 3 feedback
-# times, then a window of lees_edwards.window_strain, the demo's 2 or a shorter one).
-LE_TARGETS = [0.05, 0.4, 2.0]
+# times, then a window of lees_edwards.window_strain).
 LE_RESULTS = HERE / "results_lees_edwards.csv"
 LE_KEYS = ["window_strain", "version", "seed", "kick"]
-# (window strain, versions, packs with trajectory replicas, nudged runs per pack, packs in all):
-# packs beyond the trajectory ones are run unperturbed only, as pack replicas.
-LE_STUDY = [(2.0, ("A", "B"), 4, 4, 8), (0.5, ("A",), 2, 4, 2)]
+# (window strain, target I, versions, packs with trajectory replicas, nudged runs per pack, packs in
+# all): packs beyond the trajectory ones are run unperturbed only, as pack replicas. The demo's
+# window of strain 2 lasts 1 / I feedback times tau_p (= 2 inertial times): half of one at I = 2,
+# too short for the slow height loop; the second entry holds 10 tau_p there, to measure what a
+# minimum window in feedback times would do.
+LE_STUDY = [(2.0, (0.05, 0.4, 2.0), ("A", "B"), 4, 4, 8), (40.0, (2.0,), ("A",), 2, 4, 2)]
 # (column of the reduced steps, its standard-error column); gamma_dot_per_s is imposed (se 0),
 # the layer rate measured; the held pressure -sigma_22/p has no reported se: its blocking se here.
 LE_QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "tau_c_Pa": "tau_c_se", "sigma_22_over_p": "sigma_22_over_p_se",
@@ -208,9 +226,13 @@ LE_QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "tau_c_Pa": "tau_c_se", "sig
                  "gamma_dot_layer_per_s": "gamma_dot_layer_se"}
 
 
+def le_targets(window_strain: float) -> list[float]:
+    return list(next(targets for strain, targets, *_ in LE_STUDY if strain == window_strain))
+
+
 def le_cfg(seed: int, window_strain: float) -> dict:
     return make_cfg(sweep=SWEEP, fsd={"seed": seed}, shear_mode="lees_edwards",
-                    lees_edwards={"inertial_numbers": LE_TARGETS, "window_strain": window_strain})
+                    lees_edwards={"inertial_numbers": le_targets(window_strain), "window_strain": window_strain})
 
 
 def le_windows(run_dir: Path) -> dict[int, pd.DataFrame]:
@@ -223,7 +245,8 @@ def le_windows(run_dir: Path) -> dict[int, pd.DataFrame]:
 def le_run_one(window_strain: float, version: str, seed: int, kick: int) -> pd.DataFrame:
     """Reduced rows of one Lees-Edwards run (both estimators); the run itself only when not yet done.
     The reference series of a window (its error, how many correlation times it holds, and the
-    correlation of a nudged run's increments with the unperturbed run's) is the shear stress -P_xy."""
+    correlation of a nudged run's increments with the unperturbed run's) is the packing fraction,
+    the slowest of its series (it follows the height loop)."""
     cfg = le_cfg(seed, window_strain)
     pack = pack_dir(seed, kick, 300.0)
     out = WORK / "runs" / "lees_edwards" / f"strain{window_strain:g}" / f"version{version}" / f"seed{seed}_kick{kick}"
@@ -237,11 +260,12 @@ def le_run_one(window_strain: float, version: str, seed: int, kick: int) -> pd.D
     done = json.loads((out / "done.json").read_text())
     h = cfg["floe"]["thickness_m"]
     windows = le_windows(out)
-    ref = {k: -w.P_xy_Nm.to_numpy() / h for k, w in windows.items()}
+    ref = {k: w.phi.to_numpy() for k, w in windows.items()}
     errors = {k: blocking.mean_error(x) for k, x in ref.items()}
-    unperturbed = {k: -w.P_xy_Nm.to_numpy() / h for k, w in le_windows(out.with_name(f"seed{seed}_kick0")).items()}
-    corr = {k: np.corrcoef(*(np.diff(s[: min(x.size, unperturbed[k].size)]) for s in (x, unperturbed[k])))[0, 1]
-            if kick else 1.0 for k, x in ref.items()}
+    base = out.with_name(f"seed{seed}_kick0")  # absent where the unperturbed run failed
+    unperturbed = {k: w.phi.to_numpy() for k, w in le_windows(base).items()} if (base / "done.json").exists() else {}
+    corr = {k: (np.corrcoef(*(np.diff(s[: min(x.size, unperturbed[k].size)]) for s in (x, unperturbed[k])))[0, 1]
+                if k in unperturbed else np.nan) if kick else 1.0 for k, x in ref.items()}
     rows = []
     for estimator in ("fixed", "plateau"):
         with plateau_rule() if estimator == "plateau" else contextlib.nullcontext():
@@ -265,7 +289,7 @@ def le_run_one(window_strain: float, version: str, seed: int, kick: int) -> pd.D
 def run_lees_edwards() -> None:
     """Every run of LE_STUDY not yet in results_lees_edwards.csv (unperturbed runs first)."""
     runs = []
-    for window_strain, versions, trajectory_packs, kicks, packs in LE_STUDY:
+    for window_strain, _, versions, trajectory_packs, kicks, packs in LE_STUDY:
         for version in versions:
             runs += [(window_strain, version, s, 0) for s in range(1, packs + 1)]
             runs += [(window_strain, version, s, k) for s in range(1, trajectory_packs + 1) for k in range(1, kicks + 1)]
