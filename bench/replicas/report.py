@@ -44,7 +44,9 @@ def wall_rows(path: Path) -> pd.DataFrame:
         "seed": df.seed, "kick": df.kick, "step": df.theta_deg, "quantity": df.quantity, "estimator": df.estimator,
         "value": df.value, "se": df.se, "ref_n_effective": df.v_top_n_effective,
         "ref_reliable": df.v_top_reliable.astype(bool), "ref_increment_corr": df.v_top_increment_corr,
-        "fit_row": True, "n_floes": df.n_floes, "run_wall_s": df.run_wall_s,
+        # the rows of commit 969ccb8 have no steady flag
+        "fit_row": (df.steady.astype(bool) & df.usable.astype(bool)) if "steady" in df else True,
+        "n_floes": df.n_floes, "run_wall_s": df.run_wall_s,
         "run_cpu_s": df.run_cpu_s if "run_cpu_s" in df else np.nan})
 
 
@@ -106,7 +108,7 @@ def pooled_scatter(df: pd.DataFrame) -> pd.DataFrame:
                          "ref_n_effective": traj.groupby(POINT).ref_n_effective.median()}).reset_index()
 
 
-def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
+def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path, wall_note: str) -> None:
     """One row per shear mode: |z| of trajectory and of pack replicas per quantity, before and
     after, and the trajectory replicas' sd over the median reported se per point (marker: the
     window and step)."""
@@ -130,8 +132,11 @@ def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
             strip(ax, d, "abs_z", quantities)
             ax.axhline(1, color="k", ls=":", lw=0.8)
             ax.axhline(2, color="k", ls="--", lw=0.8)
-            ax.set_ylim(0, max(8.0, d.abs_z.max() * 1.05))
-            ax.set_title(f"{MODES[mode]}:\n{kind} replicas ({KINDS[kind]})", fontsize=10)
+            top = min(max(8.0, d.abs_z.max() * 1.05), 15.0)
+            ax.set_ylim(0, top)
+            note = wall_note if mode == "wall" else ""
+            above = f", {int((d.abs_z > top).sum())} above the axis" if (d.abs_z > top).any() else ""
+            ax.set_title(f"{MODES[mode]}{note}:\n{kind} replicas ({KINDS[kind]}){above}", fontsize=10)
             ax.set_ylabel("|z| = |x_i - mean of the others| / combined se")
         row[0].legend(loc="upper left", fontsize=8)
         unit = "deg" if mode == "wall" else "I ="
@@ -142,7 +147,7 @@ def figure(z: pd.DataFrame, points: pd.DataFrame, path: Path) -> None:
                            label=f"{window}, {step:g} {unit}" if mode == "wall" else f"{window}, {unit} {step:g}")
         row[2].axhline(1, color="k", lw=0.8)
         row[2].set_yscale("log")
-        row[2].legend(fontsize=7, ncol=2, loc="upper right")
+        row[2].legend(fontsize=7, ncol=2, loc="upper right", framealpha=0.5)
         row[2].set_ylabel("trajectory replicas' sd / median reported se")
         row[2].set_title(f"{MODES[mode]}:\nper point, red before, blue after (above 1: se too small)", fontsize=10)
     fig.tight_layout()
@@ -193,27 +198,38 @@ def run_minutes(df: pd.DataFrame, column: str) -> float:
     return df.groupby(["window", "version", "seed", "kick"])[column].first().sum() / 60
 
 
-def provenance(everything: pd.DataFrame) -> list[str]:
+def provenance(everything: pd.DataFrame, current: bool) -> list[str]:
     wall, le = (everything[everything["mode"] == m] for m in MODES)
     return [
         "Made by `make bench-replicas` (`nice .venv/bin/python bench/replicas/run.py --kicks 3`, then",
-        "`.venv/bin/python bench/replicas/report.py`), one LAMMPS run at a time on one core of the project's",
+        "`.venv/bin/python bench/replicas/report.py`; run here in parts, `--modes lees_edwards` then `--modes wall`,",
+        "which resume one another), one LAMMPS run at a time on one core of the project's",
         "2-core machine while other jobs shared it: Lees-Edwards cell "
         f"{le.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(le, 'run_wall_s'):.0f} "
         f"minutes of wall time ({run_minutes(le, 'run_cpu_s'):.0f} CPU minutes); wall cell "
         f"{wall.groupby(['window', 'version', 'seed', 'kick']).ngroups} runs, {run_minutes(wall, 'run_wall_s'):.0f} "
-        "minutes of wall time (at commit 969ccb8).",
+        + (f"minutes of wall time ({run_minutes(wall, 'run_cpu_s'):.0f} CPU minutes)." if current
+           else "minutes of wall time (at commit 969ccb8)."),
         "",
-        "**The wall rows predate the present code** (`before/results_wall.csv`, made at commit 969ccb8). Since",
-        "then: the wall reduction takes its control volume from the force-weighted contact lines (p^c, tau^c,",
-        "phi move), I from the layer's velocity gradient and the truncated d_a (its se now from the layer rate's",
-        "series, not V_top's), the preparation compresses frictionless before switching friction on and may relax",
-        "its free height (other packs), the blow-up guard and the checkpoints run inside the deck (round-off-level",
-        "changes of the trajectories), and wall rows carry a `steady` flag. The standard-error estimator",
-        "(floerheo/blocking.py) is the same, so the coverage of V_top, gamma_dot = V_top / L_x2, p^c, tau^c and mu",
-        "should carry over; that of I and phi rests on other series now, which the old rows do not test. ",
-        "Part of the wall study was repeated with the present code: last section.",
+        *(STALE_NOTE if not current else [
+            "The wall rows are of the present code; those of commit 969ccb8, made before the changes listed",
+            "in the last section, are kept in `before/results_wall.csv` and compared there."]),
     ]
+
+
+STALE_NOTE = [
+    "**The wall rows predate the present code** (`before/results_wall.csv`, made at commit 969ccb8); the",
+    "changes since, and the runs repeated with the present code: last section.",
+]
+CHANGES_SINCE = [
+    "Since commit 969ccb8: the wall reduction takes its control volume from the force-weighted contact lines",
+    "(p^c, tau^c, phi move), I from the layer's velocity gradient and the truncated d_a (its se now from the",
+    "layer rate's series, not V_top's), the preparation compresses frictionless before switching friction on",
+    "and may relax its free height (other packs), the blow-up guard and the checkpoints run inside the deck",
+    "(round-off-level changes of the trajectories), and wall rows carry a `steady` flag. The standard-error",
+    "estimator (floerheo/blocking.py) is the same, so the coverage of V_top, gamma_dot = V_top / L_x2, p^c,",
+    "tau^c and mu should carry over; that of I and phi rests on other series now.",
+]
 
 
 def setup(everything: pd.DataFrame) -> list[str]:
@@ -255,11 +271,11 @@ def setup(everything: pd.DataFrame) -> list[str]:
     ]
 
 
-def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame) -> list[str]:
+def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame, current: bool) -> list[str]:
     traj = z[(z.kind == "trajectory") & (z.estimator == "fixed")]
     nudged = everything[(everything.kick > 0) & (everything.estimator == "fixed")]
     out = ["# Do the reported standard errors cover the scatter of replicas?", "",
-           *provenance(everything), "", *setup(everything), "",
+           *provenance(everything, current), "", *setup(everything), "",
            "![|z| of every replica, before and after, per mode](coverage.png)", "",
            "## What this shows", ""]
     for mode in MODES:
@@ -299,6 +315,10 @@ def readme(everything: pd.DataFrame, z: pd.DataFrame, points: pd.DataFrame) -> l
 # What the numbers above say, read by eye from the tables (rerun report.py: the tables are regenerated,
 # this reading is not).
 FINDINGS = [
+    "- **In short**: yes for mu, tau^c, p^c and I in both modes (the quantities of the mu(I) fits); the held",
+    "  pressure is covered with room; no for phi and the layer rate where a Lees-Edwards window lasts less",
+    "  than a few height-loop times (I >= 0.4 at the demo's strain 2), and for the wall's layer rate where",
+    "  the top body accelerates (rows the fits leave out). Per quantity and mode:",
     "- **Lees-Edwards, what holds**: the se that rheology.csv reports for mu, tau^c, p^c and I cover the",
     "  scatter of trajectory replicas at every target I and in both versions (rms z 0.5-1.4 per version and I,",
     "  85-100 % within 2 se; tables below). mu, the fitted quantity: rms z 0.99, 97 % within 2 se. p^c and the",
@@ -343,9 +363,18 @@ FINDINGS = [
     "  10-fold within 2 contact times while the cell height swung from 484 to 802 m); rerun, it resumed from",
     "  the restart at the end of I = 0.4 and passed (a restart does not continue a trajectory bit for bit), so",
     "  its I = 2 window comes from the resumed run and its wall time counts that part only.",
-    "- **Wall cell**: the se cover the trajectory scatter (rms z 0.81, 97 % within 2 se; details in the",
-    "  tables and in the first row of the figure, from the rows of commit 969ccb8; the repeated runs: last",
-    "  section).",
+    "- **Wall cell, rerun with the present code** (all 56 runs; the rows of commit 969ccb8 beside them in",
+    "  the last section): the se cover the trajectory scatter of mu, tau^c, p^c, phi, V_top and",
+    "  gamma_dot = V_top / L_x2 (rms z 0.6-1.05). Not covered: the layer rate gamma_dot_layer, new since",
+    "  969ccb8 and now the rate in I, in version A at 30 deg with the quick level's 300 s window (rms z 3.1,",
+    "  69 % within 2 se, max 9.7; I there 1.8, 88 %): the top body accelerates through these windows, the",
+    "  layer rate comes from 30 profile frames a window, and its drift between replicas is not in their",
+    "  errors. Those windows are not steady, and the fits leave them out. In the rows the fits take (steady",
+    "  and usable, 24 of 146 trajectory windows), mu and I are covered (rms z 1.07 and 0.91), V_top and",
+    "  gamma_dot = V_top / L_x2 less so (rms z 1.5, 79-83 % within 2 se): among windows of a few correlation",
+    "  times, those whose correlation time came out short by chance are the ones that pass the steady test's",
+    "  10 effective samples, as the rows of 969ccb8 showed for `reliable`. Pack replicas of version B scatter",
+    "  beyond the time-average errors (rms z 1.57): finite-size scatter between floe sets.",
 ]
 
 
@@ -359,22 +388,34 @@ def rerun_section(stale: pd.DataFrame) -> list[str]:
     same = stale.merge(keys, on=runs)
     z_new, z_old = z_scores(new), z_scores(same)
     n_runs = len(keys)
-    return ["## Wall cell: the runs repeated with the present code", "",
+    return ["## Wall cell: the present code against commit 969ccb8", "", *CHANGES_SINCE, "",
             f"{n_runs} of the {stale.groupby(runs).ngroups} wall runs, repeated with the present code (results_wall.csv; "
             f"{run_minutes(new, 'run_wall_s'):.0f} minutes of wall time, {run_minutes(new, 'run_cpu_s'):.0f} CPU "
             "minutes), beside the same runs' rows of commit 969ccb8 (groups of fewer than 3 replicas left out).", "",
             "Present code:", "", *coverage_table(z_new, ["kind", "version", "window"]), "",
-            "Commit 969ccb8, the same runs:", "", *coverage_table(z_old, ["kind", "version", "window"]), ""]
+            "Commit 969ccb8, the same runs:", "", *coverage_table(z_old, ["kind", "version", "window"]), "",
+            "Present code, trajectory replicas per quantity and theta, by whether the window is a fit row",
+            "(steady and usable; version A's top body accelerates through its windows at 30 deg):", "",
+            *coverage_table(z_new[z_new.kind == "trajectory"].assign(
+                fit_row=lambda f: f.fit_row.map({True: "yes", False: "no"})), ["fit_row", "quantity"]), "",
+            "Present code, trajectory replicas, the layer rate and I per version, window and theta:", "",
+            *coverage_table(z_new[(z_new.kind == "trajectory") & z_new.quantity.isin(["gamma_dot_layer_per_s",
+                                                                                       "inertial_number"])],
+                            ["quantity", "version", "window", "step"]), ""]
 
 
 def main():
     stale = wall_rows(WALL_STALE)
-    everything = pd.concat([stale, le_rows(LE_SOURCE)], ignore_index=True)
+    runs = ["window", "version", "seed", "kick"]
+    new = wall_rows(WALL_NEW) if WALL_NEW.exists() else stale.iloc[:0]
+    # The wall rows of the present code once they hold every run of the study, else the stale ones.
+    current = new[runs].drop_duplicates().shape[0] >= stale[runs].drop_duplicates().shape[0]
+    everything = pd.concat([new if current else stale, le_rows(LE_SOURCE)], ignore_index=True)
     z = z_scores(everything)
     points = pooled_scatter(everything)
-    figure(z, points, HERE / "coverage.png")
+    figure(z, points, HERE / "coverage.png", "" if current else " (rows of commit 969ccb8)")
     summary(z).to_csv(HERE / "summary.csv", index=False, float_format="%.4g")
-    write_markdown(HERE, readme(everything, z, points) + rerun_section(stale))
+    write_markdown(HERE, readme(everything, z, points, current) + rerun_section(stale))
 
 
 if __name__ == "__main__":

@@ -144,7 +144,8 @@ def run_one(window_s: float, version: str, seed: int, kick: int) -> pd.DataFrame
             err = errors[r.theta_index]
             for q, se in QUANTITIES.items():
                 rows.append({"window_s": window_s, "version": version, "seed": seed, "kick": kick,
-                             "theta_deg": r.theta_deg, "quasi_static": bool(r.quasi_static), "n_floes": info["n_floes"],
+                             "theta_deg": r.theta_deg, "quasi_static": bool(r.quasi_static),
+                             "steady": bool(r.steady), "usable": bool(r.usable), "n_floes": info["n_floes"],
                              "quantity": q, "estimator": estimator, "value": r[q], "se": r[se],
                              "v_top_tau_int_s": err.tau_int * window_s / err.n, "v_top_n_effective": err.n_effective,
                              "v_top_reliable": err.reliable, "v_top_increment_corr": corr[r.theta_index],
