@@ -129,15 +129,16 @@ def test_sigterm_mid_window_resumes_from_a_wall_time_checkpoint(tmp_path, sheare
     folder = checkpoint.folder_for(out)
     cell = _cell(sheared_run)
     n_per, n_spinup = cell["n_spinup"] + cell["n_window"], cell["n_spinup"]
-    proc = _start(prepared_pack, out, checkpoint_s=0.3)
-    # A wall-time checkpoint inside the window of theta step 1.
+    # A wall-time checkpoint inside the window of theta step 1: every 0.05 s, as on an idle
+    # machine that window passes in well under a second (0.3 s let it pass unseen).
+    proc = _start(prepared_pack, out, checkpoint_s=0.05)
     step = _wait_for_checkpoint(folder, lambda s: n_per + n_spinup < s < 2 * n_per, proc)
     proc.send_signal(signal.SIGTERM)  # to the driver: it stops LAMMPS and ends as SIGTERM would
     assert proc.wait(timeout=60) == 128 + signal.SIGTERM
     kept = checkpoint.latest(folder)
     assert kept is not None and kept[1] >= step
     partial = _rows(folder / "timeseries.txt", 0)
-    rerun = _start(prepared_pack, out, checkpoint_s=0.3)
+    rerun = _start(prepared_pack, out, checkpoint_s=0.05)
     assert rerun.wait(timeout=300) == 0, rerun.communicate()[0][-3000:]
     log = (out / "log.lammps").read_text()
     assert f"read_restart checkpoint-{kept[1]}.restart" in log
