@@ -21,5 +21,7 @@ lees_edwards:
   inertial_numbers: [0.05, 0.2]
   spinup_strain: 1.0
   window_strain: 1.0
+  # A floor of 3 loop times (default 10): it binds at I >= 1 in the tests, at a third of the cost.
+  window_feedback_times: 3.0
 output:
   timeseries_per_window: 100

@@ -46,7 +46,9 @@ lees_edwards:
   inertial_numbers: [0.05, 0.15, 0.4, 1.0, 2.0]
   # Height feedback at 2 inertial times (the fastest the pre-flight check allows); each spin-up
   # lasts strain 1 and at least 3 feedback times (spinup_feedback_times, default), which at
-  # high I is the longer.
+  # high I is the longer; each window lasts strain 2 and at least 10 feedback times
+  # (window_feedback_times, default: phi's and the layer rate's errors hold over that,
+  # bench/replicas), the floor from I = 0.1 up.
   pressure_time_inertial: 2.0
   spinup_strain: 1.0
   window_strain: 2.0

@@ -55,6 +55,17 @@ def spinup_s(cfg: dict, gamma_dot_per_s, tau_p_s: float):
                       le["spinup_feedback_times"] * tau_p_s)
 
 
+def window_s(cfg: dict, gamma_dot_per_s, tau_p_s: float):
+    """Averaging window of each rate [s]: window_strain / gamma_dot, and at least
+    window_feedback_times feedback times tau_p. phi and the cell height follow the loop, so a
+    window of a fraction of tau_p (the demo's strain 2 at I >= 0.4) holds too few independent
+    loop swings for their block standard errors: measured in bench/replicas, phi at I = 2 had
+    rms z 2.4 on a strain-2 window and 0.67 on one of 10 loop times."""
+    le = cfg["lees_edwards"]
+    return np.maximum(le["window_strain"] / np.asarray(gamma_dot_per_s, dtype=float),
+                      le["window_feedback_times"] * tau_p_s)
+
+
 def preflight_problems(cfg: dict) -> list[str]:
     """Settings of the rate-controlled mode whose pressure loop would not hold sigma_22, each with
     the limit it breaks (empty for the wall mode)."""
@@ -90,6 +101,7 @@ def variables(cfg: dict, group: config.RunGroup, radii_m, d_a_m: float) -> dict:
         "spinup_strain": le["spinup_strain"],
         "spinup_feedback_times": le["spinup_feedback_times"],
         "window_strain": le["window_strain"],
+        "window_feedback_times": le["window_feedback_times"],
         "pressure_time_inertial": le["pressure_time_inertial"],
         "d_inertial": d_a_m,
         "timeseries_per_window": out["timeseries_per_window"],

@@ -179,8 +179,9 @@ def _windows(cfg: dict, s: FloeSet, p: float, dt: float) -> list[tuple[float, fl
             # Rates from the sample's d_a: the inertial length the run uses differs by tens of
             # per cent, well inside the margins of these checks.
             rate = inertial * np.sqrt(p / cfg["floe"]["density_kg_m3"]) / s.d_a_m  # gamma_dot [1/s]
-            # The spin-up lasts at least spinup_feedback_times loop times, as the deck runs it.
-            out.append((np.ceil(float(lees_edwards.spinup_s(cfg, rate, tau_p)) / dt), le["window_strain"] / rate / dt))
+            # Spin-up and window last at least their feedback times in loop times, as the deck runs them.
+            out.append((np.ceil(float(lees_edwards.spinup_s(cfg, rate, tau_p)) / dt),
+                        float(lees_edwards.window_s(cfg, rate, tau_p)) / dt))
         return out
     sh = cfg["shear"]
     return [(np.ceil(sh["spinup_s"] / dt), sh["window_s"] / dt)] * len(config.theta_steps_deg(cfg))
@@ -205,7 +206,8 @@ def _shear_steps(cfg: dict, s: FloeSet, p: float, dt: float, problems: list) -> 
         return total, 0.0, (f"lees_edwards.spinup_strain = {le['spinup_strain']:g} (at least "
                             f"spinup_feedback_times = {le['spinup_feedback_times']:g} x tau_p = {tau_p:.3g} s from "
                             f"lees_edwards.pressure_time_inertial = {le['pressure_time_inertial']:g}) + "
-                            f"window_strain = {le['window_strain']:g} at each of lees_edwards.inertial_numbers")
+                            f"window_strain = {le['window_strain']:g} (at least window_feedback_times = "
+                            f"{le['window_feedback_times']:g} x tau_p) at each of lees_edwards.inertial_numbers")
     sh = cfg["shear"]
     n_theta = len(config.theta_steps_deg(cfg))
     window = sh["window_s"] / dt

@@ -86,11 +86,12 @@ def _wall_protocol_s(cfg: dict, group, fsd_info: dict, steps: pd.DataFrame):
 
 def _lees_edwards_protocol_s(cfg: dict, group, fsd_info: dict, steps: pd.DataFrame):
     # The window is a strain: window_strain / gamma_dot at each rate (the profiles carry their
-    # rate as well); the spin-up is also at least spinup_feedback_times loop times.
+    # rate as well); spin-up and window also last at least spinup_feedback_times and
+    # window_feedback_times loop times.
     gamma_dot = steps.gamma_dot_per_s.to_numpy(dtype=float)
     d, _ = fsd.inertial_length_m(fsd_info, cfg["reduce"]["inertial_length"])
     tau_p = lees_edwards.pressure_time_s(cfg, group.pressure_Pa, d)
-    return lees_edwards.spinup_s(cfg, gamma_dot, tau_p), cfg["lees_edwards"]["window_strain"] / gamma_dot
+    return lees_edwards.spinup_s(cfg, gamma_dot, tau_p), lees_edwards.window_s(cfg, gamma_dot, tau_p)
 
 
 WALL = ShearMode(

@@ -494,13 +494,16 @@ def test_steps_of_a_lees_edwards_run_in_closed_form():
     problems = []
     total, frames, length = preflight._shear_steps(cfg, s, 6000.0, 1e-4, problems)
     assert_allclose(total, sum(np.ceil(max(le["spinup_strain"] / g, le["spinup_feedback_times"] * tau_p) / 1e-4)
-                               + le["window_strain"] / g / 1e-4 for g in rates))
+                               + max(le["window_strain"] / g, le["window_feedback_times"] * tau_p) / 1e-4
+                               for g in rates))
     # The floor binds at the highest rate of the test config, so the check can tell it is there.
     assert le["spinup_feedback_times"] * tau_p > le["spinup_strain"] / max(rates)
+    assert le["window_feedback_times"] * tau_p > le["window_strain"] / max(rates)
     assert frames == 0.0 and problems == []
     assert length.startswith("lees_edwards.spinup_strain = 1 (at least spinup_feedback_times = 3 x tau_p = ")
     assert "lees_edwards.pressure_time_inertial" in length and length.endswith(
-        "window_strain = 1 at each of lees_edwards.inertial_numbers")
+        f"window_strain = 1 (at least window_feedback_times = {le['window_feedback_times']:g} x tau_p) at each of "
+        "lees_edwards.inertial_numbers")
     # A time step so long that the shortest window holds under 10 steps per sample and log line.
     preflight._shear_steps(cfg, s, 6000.0, 1.0, problems)
     assert [c for c, _ in problems] == ["output.timeseries_per_window", "output.thermo_per_step"]

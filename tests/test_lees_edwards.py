@@ -71,7 +71,7 @@ def le_fast(tmp_path_factory):
     prepare.prepare_pack(cfg, d / "floes.csv", d / "fsd.json", d / "prepared.data", d / "prep.log")
     lees_edwards.run_shear(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), d / "floes.csv", d / "fsd.json",
                            d / "prepared.data", d / "run", d / "run" / "log.lammps")
-    return lees_edwards.reduce_run(d / "run", json.loads((d / "fsd.json").read_text()), cfg)
+    return (cfg, d) + lees_edwards.reduce_run(d / "run", json.loads((d / "fsd.json").read_text()), cfg)
 
 
 @pytest.mark.lammps
@@ -81,12 +81,31 @@ def test_no_shear_band_at_the_periodic_boundary(le_fast):
     start of the run ("xy erate"), the dilating cell sheared in a band at its periodic x2 boundary:
     slopes 0.80-0.89 of the imposed rate on this pack; 0.95-1.01 with the remap of positions alone
     (the floes kept the old height's streaming velocity), 1.006 with the streaming velocity too."""
-    steps, profiles = le_fast
+    _, _, steps, profiles = le_fast
     (row,) = steps.itertuples()
     slope = np.polyfit(profiles.x2_over_H * row.L_x2_m, profiles.u1_m_s, 1)[0]
     print(f"profile slope / imposed rate {slope / row.gamma_dot_per_s:.3f}, L_x2 {row.L_x2_m:.1f} m")
     assert_allclose(slope, row.gamma_dot_per_s, rtol=0.06)
     assert_allclose(row.gamma_dot_layer_per_s, row.gamma_dot_per_s, rtol=0.06)
+
+
+@pytest.mark.lammps
+def test_window_lasts_at_least_its_feedback_times(le_fast):
+    """At I = 1 the strain-6 window (6 inertial times) is shorter than window_feedback_times loop
+    times: the deck runs the floor, as lees_edwards.window_s (and so the pre-flight) says; the
+    measured window spans its samples, one sample interval less."""
+    cfg, d, steps, _ = le_fast
+    cell = json.loads((d / "run" / "cell.json").read_text())
+    (row,) = steps.itertuples()
+    le = cfg["lees_edwards"]
+    assert le["window_feedback_times"] * cell["tau_p_s"] > le["window_strain"] / row.gamma_dot_per_s  # it binds
+    configured = float(lees_edwards.window_s(cfg, row.gamma_dot_per_s, cell["tau_p_s"]))
+    assert_allclose(configured, le["window_feedback_times"] * cell["tau_p_s"])
+    # The deck rounds the sample interval up to whole time steps: n intervals, at most n dt longer.
+    n = cfg["output"]["timeseries_per_window"]
+    interval = np.ceil(configured / cell["dt_s"] / n) * cell["dt_s"]
+    assert configured <= n * interval < configured + n * cell["dt_s"]
+    assert_allclose(row.window_s, (n - 1) * interval, rtol=1e-6)
 
 
 @pytest.mark.lammps
@@ -209,6 +228,18 @@ def test_preflight_accepts_the_default_and_refuses_an_unstable_or_unsettled_loop
     wall = copy.deepcopy(fast)
     wall["shear_mode"] = "wall"
     assert lees_edwards.preflight_problems(wall) == []
+
+
+def test_window_lasts_the_strain_and_at_least_the_feedback_times():
+    cfg = config.validate(yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text()))
+    le = cfg["lees_edwards"]
+    tau_p = 10.0
+    slow, fast = 0.1 * le["window_strain"] / (le["window_feedback_times"] * tau_p), 1e3
+    assert_allclose(lees_edwards.window_s(cfg, [slow, fast], tau_p),
+                    [le["window_strain"] / slow, le["window_feedback_times"] * tau_p])
+    off = copy.deepcopy(cfg)
+    off["lees_edwards"]["window_feedback_times"] = 0.0  # the strain alone
+    assert_allclose(lees_edwards.window_s(off, [slow, fast], tau_p), le["window_strain"] / np.array([slow, fast]))
 
 
 def test_spinup_lasts_the_strain_and_at_least_the_feedback_times():

@@ -57,10 +57,11 @@ def test_lees_edwards_protocol_is_strain_over_rate():
     cfg = config.load(REPO / ".test" / "lees_edwards.yaml")
     steps = pd.DataFrame({"theta_index": [0, 1], "gamma_dot_per_s": [0.01, 0.04]})
     table = shear_modes.steps_table(cfg, config.RunGroup(1.5, 10.0, 6000.0, "B"), FSD_INFO, steps)
-    # Window: window_strain / rate (1 here); spin-up: spinup_strain / rate (1 here), and at least
-    # spinup_feedback_times (3) loop times tau_p = 3 d sqrt(rho / p), d the sample's (no truncated d_a).
+    # Window: window_strain / rate (1 here), and at least window_feedback_times (3 here) loop times;
+    # spin-up: spinup_strain / rate (1 here), and at least spinup_feedback_times (3) loop times;
+    # tau_p = 3 d sqrt(rho / p), d the sample's (no truncated d_a).
     tau_p = 3 * FSD_INFO["d_a_sample_m"] * np.sqrt(920.0 / 6000.0)
-    assert_allclose(table.window_configured_s, [1.0 / 0.01, 1.0 / 0.04])
+    assert_allclose(table.window_configured_s, [max(1.0 / 0.01, 3 * tau_p), max(1.0 / 0.04, 3 * tau_p)])
     assert_allclose(table.spinup_s, [1.0 / 0.01, 3 * tau_p])
     assert list(table.shear_mode) == ["lees_edwards"] * 2 and list(table.theta_index) == [0, 1]
 
