@@ -26,9 +26,10 @@ from . import config, preflight
 
 # Core-time per floe and time step [ns] of the wall cell with pair_style granular against the
 # floes of the pack (bench/throughput/README.md, neighbor multi, one rank), and how much faster
-# floe2d runs (1.5-1.9x measured there).
+# the default cell (floe2d, forcing as numbers, no enforce2d) runs: 1.94-1.95x in core-time on
+# 536 and 1 864 floes (bench/throughput/README.md, engines.json).
 NS_PER_FLOE_STEP_GRANULAR = ((536, 93.3), (9049, 82.4), (31601, 65.4))
-FLOE2D_SPEEDUP = 1.5
+FLOE2D_SPEEDUP = 1.9
 
 
 def ns_per_floe_step(n_floes: int, contact_pair: str) -> float:

@@ -77,7 +77,7 @@ def test_totals_at_each_fidelity_level_grow_with_the_level():
 def test_cost_per_floe_step_between_and_beyond_the_measured_packs():
     assert plan.ns_per_floe_step(536, "granular") == 93.3 and plan.ns_per_floe_step(100, "granular") == 93.3
     assert plan.ns_per_floe_step(31601, "granular") == 65.4 and plan.ns_per_floe_step(10**6, "granular") == 65.4
-    assert_allclose(plan.ns_per_floe_step(9049, "floe2d"), 82.4 / 1.5)
+    assert_allclose(plan.ns_per_floe_step(9049, "floe2d"), 82.4 / 1.9)  # the default cell, 1.9x faster
     # Linear in log(floes) between the measured packs.
     n = 3000
     assert_allclose(plan.ns_per_floe_step(n, "granular"),
