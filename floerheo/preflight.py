@@ -248,7 +248,8 @@ def _run_problems(cfg: dict, s: FloeSet, p: float, problems: list) -> Run:
     if prepare_steps > MAX_STEPS_PER_RUN:
         problems.append(("prepare steps", f"preparation of {s.label}: up to ~{prepare_steps:.3g} time steps of "
                         f"{_time_step_words(cfg, s, min(cfg['sweep']['pressure_Pa']), dt_prepare)} "
-                        f"(preparation.compress_time_s + {relaxation_chunks_max(cfg)} relaxation chunks of relax_chunk_s), more than "
+                        f"(preparation.compress_time_s + {relaxation_chunks_max(cfg)} chunks of relax_chunk_s: relax_max_chunks per "
+                        f"relaxation phase), more than "
                         f"{MAX_STEPS_PER_RUN:g}: shorten them"))
     written = disk.run_bytes(cfg, s.n_floes, _windows(cfg, s, p, dt))
     output_bytes = sum(written.values())

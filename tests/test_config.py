@@ -450,7 +450,7 @@ def test_refused_runs_say_why(raw_default_cfg):
     assert "more than 1e+10 (years of compute; shear.spinup_s = 100 s + shear.window_s = 1e+09 s, 12 theta steps): " \
            "shorten the spin-up and window or soften the contact (numerics.stiffness_number)" in msg["shear steps"]
     assert msg["prepare steps"].startswith(f"preparation of {label}: up to ~")
-    assert msg["prepare steps"].endswith("(preparation.compress_time_s + 100 relaxation chunks of relax_chunk_s), more "
+    assert msg["prepare steps"].endswith("(preparation.compress_time_s + 100 chunks of relax_chunk_s: relax_max_chunks per relaxation phase), more "
                                          "than 1e+10: shorten them")
     written = disk.run_bytes(cfg, 1000, preflight._windows(cfg, _floe_set(n_floes=1000, r_min_m=1.0), 6000.0,
                                                           contact.time_step_s(cfg, 1.0, 6000.0)))
