@@ -230,26 +230,21 @@ def test_preflight_accepts_the_default_and_refuses_an_unstable_or_unsettled_loop
     assert lees_edwards.preflight_problems(wall) == []
 
 
-def test_window_lasts_the_strain_and_at_least_the_feedback_times():
+@pytest.mark.parametrize("phase,duration", [("spinup", lees_edwards.spinup_s), ("window", lees_edwards.window_s)])
+def test_phase_lasts_its_strain_and_at_least_its_feedback_times(phase, duration):
+    """Spin-up and window of a rate: their strain over gamma_dot, and at least their feedback
+    times k tau_p (the window's floor 0: the strain alone)."""
     cfg = config.validate(yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text()))
     le = cfg["lees_edwards"]
+    strain, times = le[f"{phase}_strain"], le[f"{phase}_feedback_times"]
     tau_p = 10.0
-    slow, fast = 0.1 * le["window_strain"] / (le["window_feedback_times"] * tau_p), 1e3
-    assert_allclose(lees_edwards.window_s(cfg, [slow, fast], tau_p),
-                    [le["window_strain"] / slow, le["window_feedback_times"] * tau_p])
-    off = copy.deepcopy(cfg)
-    off["lees_edwards"]["window_feedback_times"] = 0.0  # the strain alone
-    assert_allclose(lees_edwards.window_s(off, [slow, fast], tau_p), le["window_strain"] / np.array([slow, fast]))
-
-
-def test_spinup_lasts_the_strain_and_at_least_the_feedback_times():
-    cfg = config.validate(yaml.safe_load((REPO / ".test" / "lees_edwards.yaml").read_text()))
-    le = cfg["lees_edwards"]
-    tau_p = 10.0
-    slow, fast = 0.1 * le["spinup_strain"] / (le["spinup_feedback_times"] * tau_p), 1e3
     # Slow rate: the strain takes 10 feedback-floor times; fast rate: the floor of k tau_p.
-    assert_allclose(lees_edwards.spinup_s(cfg, [slow, fast], tau_p),
-                    [le["spinup_strain"] / slow, le["spinup_feedback_times"] * tau_p])
+    slow, fast = 0.1 * strain / (times * tau_p), 1e3
+    assert_allclose(duration(cfg, [slow, fast], tau_p), [strain / slow, times * tau_p])
+    if phase == "window":
+        off = copy.deepcopy(cfg)
+        off["lees_edwards"]["window_feedback_times"] = 0.0
+        assert_allclose(duration(off, [slow, fast], tau_p), strain / np.array([slow, fast]))
 
 
 H_ICE, RHO = 0.5, 920.0
