@@ -262,7 +262,8 @@ def write_report(df: pd.DataFrame):
                  "Every paired difference is now within twice its error. ")
               + (f"Before: {', '.join(outside0)}. " if outside0 else "")
               + "The packs are prepared anew by the present preparation deck (with the blow-up guard), the LAMMPS "
-              "runs carry the present guard, and the LIGGGHTS deck is unchanged; "
+              "runs carry the present guard and the default pair style (`floe2d` since the runs of \"before\", "
+              "`granular` in them), and both decks pass the top force as numbers set per theta step; "
               + ("the difference that the former packs showed (less shear resistance and faster shear in LIGGGHTS) "
                  "does not recur on these packs, so with three packs it was not a resolved engine difference. "
                  if outside0 and not outside else "")
