@@ -22,10 +22,10 @@ WORK = HERE / "work"
 LEAN = {"dump_frames": 0, "dump_contacts": 0, "theta_start": 24.0, "n_theta": 1}
 # (label, deck variables over the lean run, version, what asks for it in the workflow)
 CASES = [
-    ("lean: no frames, no contacts, version A", {}, "A", "-"),
-    ("+ floe frames, 30 per window (default)", {"dump_frames": 1}, "A", "reduce: kinetic stress, profiles, phi"),
-    ("+ contact frames, 30 per window (default)", {"dump_contacts": 1}, "A",
-     "reduce: contact stress with sigma_12 (output.contact_frames)"),
+    ("lean (the default): in-situ records, no frames, version A", {}, "A", "-"),
+    ("+ floe frames, 30 per window", {"dump_frames": 1}, "A",
+     "output.floe_frames (trajectories, snapshots, the frame-based reduction)"),
+    ("+ contact frames, 30 per window", {"dump_contacts": 1}, "A", "output.contact_frames (per-contact forces)"),
     ("+ drag fix (version B)", {}, "B", "version B only"),
     ("+ thermo output every 100 steps", {"thermo_per_step": 10000}, "A", "never by default (4 lines a theta step)"),
     ("+ time series every 10 steps", {"timeseries_per_window": 6000}, "A", "never by default (400 a window)"),
@@ -57,11 +57,13 @@ def main():
              f"default config numerics), best of {REPEATS}, timed by LAMMPS.", "",
              "| case | window CPU [s] | / lean | switched on by |", "| --- | --- | --- | --- |"]
     lines += [f"| {r['case']} | {r['window_s_cpu']:.2f} | {r['ratio_to_lean']:.3f} | {r['asked_for_by']} |" for r in rows]
-    lines += ["", "The drag fix exists only in version B runs; thermo and time-series output stay at a few lines per "
-              "theta step and 400 samples per window unless the config asks for more; frames and contact frames are "
-              "written only inside averaging windows (never during spin-up) and only as often as "
-              "`output.frames_per_window` says; `output.contact_frames: false` drops the contact frames and takes "
-              "the contact stress from the layer's summed stress/atom time series instead.", "",
+    lines += ["", "Every run, the lean one included, sums the in-situ records (contact stress with both "
+              "off-diagonals, contact lines, profile moments, phi) on each of `output.frames_per_window` frame "
+              "steps: the reduction reads them, so there is no case without them. The drag fix exists only in "
+              "version B runs; thermo and time-series output stay at a few lines per theta step and 400 samples "
+              "per window unless the config asks for more; floe and contact frames are written only when "
+              "`output.floe_frames` / `output.contact_frames` ask, only inside averaging windows (never during "
+              "spin-up) and only as often as `output.frames_per_window` says.", "",
              "Raw numbers: `results.json`."]
     write_markdown(HERE, lines)
 
