@@ -44,15 +44,20 @@ def prepared_pack(tmp_path_factory, test_cfg):
     return d
 
 
+def shear_run(tmp_path_factory, cfg, pack, version: str, name: str):
+    """A wall shear run of ``cfg`` on the session's floe set (alpha 1.5, beta 10 m, 6 kPa) in a new folder."""
+    from floerheo import shear
+
+    d = tmp_path_factory.mktemp(name)
+    group = config.RunGroup(1.5, 10.0, 6000.0, version)
+    shear.run_shear(cfg, group, pack / "floes.csv", pack / "prepared.data", d, d / "log.lammps")
+    return d
+
+
 @pytest.fixture(scope="session")
 def sheared_run(tmp_path_factory, test_cfg, prepared_pack):
     """A version-A shear run of the test config (3 theta steps)."""
-    from floerheo import shear
-
-    d = tmp_path_factory.mktemp("shear")
-    group = config.RunGroup(1.5, 10.0, 6000.0, "A")
-    shear.run_shear(test_cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", d, d / "log.lammps")
-    return d
+    return shear_run(tmp_path_factory, test_cfg, prepared_pack, "A", "shear")
 
 
 @pytest.fixture(scope="session")

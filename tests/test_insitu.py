@@ -13,16 +13,15 @@ from numpy.testing import assert_allclose
 from floerheo import checkpoint, config, dumps, reduce, shear
 from floerheo.dumps import TruncatedOutputError
 
+from .conftest import shear_run
+
 RTOL = 1e-6  # in-situ against frame-based, every quantity (measured: 4e-8 at worst, phi_se)
 
 
 @pytest.fixture(scope="module")
 def drag_run(tmp_path_factory, test_cfg, prepared_pack):
     """A version-B run of the test config (drag on every moving floe), frames and contacts written."""
-    d = tmp_path_factory.mktemp("shear_b")
-    group = config.RunGroup(1.5, 10.0, 6000.0, "B")
-    shear.run_shear(test_cfg, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", d, d / "log.lammps")
-    return d
+    return shear_run(tmp_path_factory, test_cfg, prepared_pack, "B", "shear_b")
 
 
 def _assert_same_tables(a: pd.DataFrame, b: pd.DataFrame, skip=()):
