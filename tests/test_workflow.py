@@ -208,19 +208,37 @@ def _started(stdout: str, rule: str) -> bool:
     return re.search(rf"^(local)?rule {rule}:", stdout, re.M) is not None
 
 
-def _kill_during(checkout, rule: str, delay_s: float, *args):
-    """Start the workflow, kill -9 its whole process group ``delay_s`` after ``rule`` starts."""
+def _kill_during(checkout, rule: str, ready, *args):
+    """Start the workflow and kill -9 its whole process group once ``rule`` has started and
+    ``ready()`` holds (polled; it says the job is mid-way, whatever the machine's speed)."""
     proc = _snakemake(checkout.work, "--profile", str(checkout.repo / "profiles" / "local"), "--configfile",
                       str(checkout.config), *args, repo=checkout.repo, popen=True)
     for line in proc.stdout:
         if _started(line, rule):
-            time.sleep(delay_s)
+            deadline = time.monotonic() + 120.0
+            while not ready() and proc.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.01)
             os.killpg(proc.pid, signal.SIGKILL)
             break
     proc.wait()
     assert proc.returncode == -signal.SIGKILL, "the workflow ended before it could be killed"
     assert any((checkout.work / ".snakemake" / "incomplete").iterdir()), "no job was running"
     assert _snakemake(checkout.work, "--unlock", repo=checkout.repo).returncode == 0
+
+
+def _after(delay_s: float):
+    """Ready ``delay_s`` after the first poll (the rule's start)."""
+    start = []
+
+    def ready():
+        start.append(time.monotonic())
+        return start[-1] - start[0] >= delay_s
+    return ready
+
+
+def _lammps_running(folder: Path):
+    """Ready once LAMMPS has started writing its log in a scratch folder under ``folder``."""
+    return lambda: any(log.stat().st_size > 0 for log in folder.glob(".lammps-*/log.lammps"))
 
 
 def _snapshot(results: Path) -> dict:
@@ -235,7 +253,7 @@ def _snapshot(results: Path) -> dict:
 @pytest.mark.workflow
 def test_kill_during_reduce_then_rerun_gives_the_same_result(checkout):
     before = _snapshot(checkout.results)
-    _kill_during(checkout, "reduce_wall", 0.5, "--forcerun", "reduce_wall")
+    _kill_during(checkout, "reduce_wall", _after(0.5), "--forcerun", "reduce_wall")
     proc = checkout.run()
     assert proc.returncode == 0 and _started(proc.stderr, "reduce_wall"), proc.stderr[-3000:]
     assert _snapshot(checkout.results) == before  # reduced/ complete again, the table unchanged
@@ -245,7 +263,8 @@ def test_kill_during_reduce_then_rerun_gives_the_same_result(checkout):
 @pytest.mark.workflow
 def test_kill_during_prepare_then_rerun_gives_the_same_result(checkout):
     before = _snapshot(checkout.results)
-    _kill_during(checkout, "prepare", 2.0, "--forcerun", "prepare")
+    _kill_during(checkout, "prepare", _lammps_running(checkout.results / "prepared" / GROUP), "--forcerun",
+                 "prepare")
     after_kill = _snapshot(checkout.results)
     # The pack being remade is missing, never partial; the runs made from it are untouched.
     assert Path("prepared") / GROUP / "prepared.data" not in after_kill
