@@ -187,6 +187,10 @@ def _cross_checks(cfg: dict) -> list[str]:
     if "B" in cfg["sweep"]["version"] and cfg["ocean"]["drag_coefficient"] == 0:
         problems.append("ocean.drag_coefficient = 0 makes version B a copy of version A (duplicate rows): "
                         "give a drag coefficient above 0 or drop B from sweep.version")
+    law_mode = cfg["fit"]["law_shear_mode"]
+    if law_mode in ("lees_edwards", "wall") and law_mode not in shear_modes(cfg):
+        problems.append(f"fit.law_shear_mode = {law_mode!r} names a shear mode this config does not run "
+                        f"(shear_mode = {cfg['shear_mode']!r}): give one of its modes, 'auto' or 'pooled'")
     return problems
 
 

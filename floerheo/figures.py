@@ -251,6 +251,30 @@ def _mode_text(fit_result: dict) -> str:
     return textwrap.fill("per shear mode: " + "; ".join(parts), 100, break_on_hyphens=False)
 
 
+def _law_text(fit_result: dict) -> str:
+    """Which rows the law was fitted to, its floe-set offsets and how the other modes' rows lie
+    against it, one line for the figure (empty for a fit without these records)."""
+    sel = fit_result.get("selection", {})
+    parts = []
+    if sel.get("law_shear_modes"):
+        modes = " and ".join(MODE_NAMES.get(m, m) for m in sel["law_shear_modes"])
+        parts.append(f"law fitted to the {modes} rows (fit.law_shear_mode: {sel.get('law_shear_mode')})")
+    offsets = fit_result.get("floe_set_offsets", {})
+    test = fit_result.get("floe_sets_differ", {})
+    if len(offsets) > 1 and test.get("tested"):
+        values = [o["offset"] for o in offsets.values()]
+        parts.append(f"floe-set offsets {min(values):+.3f} to {max(values):+.3f} "
+                     f"({'differ' if test['differ'] else 'do not differ'} beyond the errors: F-test p = "
+                     f"{test['p_value']:.2g}); the curve is the average floe set's")
+    for mode, cmp in fit_result.get("other_modes", {}).items():
+        if cmp.get("compared"):
+            outside = cmp["n_points"] - cmp["n_inside_I_range"]
+            parts.append(f"{MODE_NAMES.get(mode, mode)} rows against the law: {cmp['n_points']}, largest |z| "
+                         f"{cmp['max_abs_z']:.2g}" + (f" ({outside} outside its I range: law extrapolated)"
+                                                     if outside else ""))
+    return textwrap.fill("; ".join(parts), 100, break_on_hyphens=False) if parts else ""
+
+
 def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
     fig, ax, d, colours = _against_I(df, "mu")
     curve = draw_fit(ax, rheologies.mu_of_I, fit_result, r"$\mu(I)$ fit")
@@ -281,7 +305,7 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
         extra.append(h)
     ax.set_ylabel(r"$\mu = \tau^c / p^c$")
     ax.set_title(f"version {version}", fontsize=10)
-    text = _fit_text("fit", fit_result) + ("\n" + _mode_text(fit_result) if fit_result.get("by_mode") else "")
+    text = "\n".join(t for t in (_fit_text("fit", fit_result), _law_text(fit_result), _mode_text(fit_result)) if t)
     ax.text(0.0, -0.16, text, transform=ax.transAxes, va="top", fontsize=7, gid="status")
     _finish_against_I(ax, df, "mu", colours, extra)
     return _save(fig, path)

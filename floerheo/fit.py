@@ -1,8 +1,11 @@
 """Least-squares fits of mu(I) and phi(I) with standard errors, covariance and a 95 % band
 (spec section 7).
 
-Which rows of ``rheology.csv`` a fit uses is decided in one place, :func:`select_points`.
-Points are weighted by their block-averaged standard errors. The covariance is that of
+Which rows of ``rheology.csv`` a fit uses is decided in one place, :func:`select_points`, and
+which shear mode's rows make the law in :func:`law_shear_modes` (``fit.law_shear_mode``; the
+other mode's rows are compared with the law row by row, :func:`compare_rows`). With
+``fit.floe_set_offsets`` the mu(I) law carries a constant per floe set, summing to zero (the law
+of the average floe set), and an F-test says whether the sets differ. Points are weighted by their block-averaged standard errors. The covariance is that of
 the stated errors (absolute sigma) scaled by max(1, reduced chi2) (``covariance_scale_factor``):
 scatter beyond the error bars widens the band instead of being hidden, and scatter below them
 never narrows it (a reduced chi-square below 1 on a few points is as likely chance as
@@ -32,6 +35,13 @@ MAX_RELATIVE_SE = 0.5
 # The default of fit.min_p_value (config schema; a test checks they agree): a fit whose
 # chi-square p-value is below it does not describe its points within their errors.
 MIN_P_VALUE = 1e-3
+
+# The floe sets differ (floe_sets_differ) when the F-test's p-value of the common law against
+# the law with floe-set offsets is below this.
+FLOE_SETS_DIFFER_P = 0.05
+
+# fit.law_shear_mode: which shear modes' rows a law is fitted to (law_shear_modes).
+LAW_SHEAR_MODES = ("auto", "lees_edwards", "wall", "pooled")
 
 # How the covariance is scaled (the fit JSON's covariance_scaling).
 COVARIANCE_SCALING = ("max(1, reduced chi2) x the covariance of the stated standard errors: widened by "
@@ -132,37 +142,94 @@ def goodness_of_fit(normalised_residuals, n_parameters: int, min_p_value: float)
     return out
 
 
-def _fit(model, names, d, y, p0, bounds, min_p_value: float) -> dict:
+def floe_sets(d: pd.DataFrame) -> pd.Series:
+    """The floe set (alpha, beta) of each row as a label, e.g. 'alpha 1.2, beta 20 m' (one unnamed
+    set for a table without the columns)."""
+    if "alpha" not in d or "beta" not in d:
+        return pd.Series("all rows", index=d.index, dtype=object)
+    return pd.Series([f"alpha {a:g}, beta {b:g} m" for a, b in zip(d.alpha, d.beta)], index=d.index, dtype=object)
+
+
+def _with_offsets(model, k: int, sets: np.ndarray, n_sets: int):
+    """``model`` plus a constant per floe set: f(i, *law, o_1..o_{G-1}) = model(x_i, *law) + o_{set i},
+    the last set's offset minus the sum of the others (they sum to zero: the law is that of the
+    average floe set). ``xdata`` is (x, row index)."""
+    def f(xi, *q):
+        x, i = xi
+        off = np.append(q[k:], -np.sum(q[k:])) if n_sets > 1 else np.zeros(1)
+        return model(x, *q[:k]) + off[sets[i.astype(int)]]
+    return f
+
+
+def _fit(model, names, d, y, p0, bounds, min_p_value: float, offsets: bool = False) -> dict:
+    """Weighted least squares of ``model`` to ``d[y]`` against I; with ``offsets``, plus a constant
+    per floe set (:func:`_with_offsets`), reported in ``floe_set_offsets`` and tested against the
+    common law in ``floe_sets_differ`` (F-test of the nested fits)."""
     x, yv, sigma = d.inertial_number.to_numpy(), d[y].to_numpy(), d[f"{y}_se"].to_numpy()
+    labels, sets = np.unique(floe_sets(d).to_numpy(dtype=str), return_inverse=True) if len(d) else ([], [])
     n, k = len(x), len(names)
+    n_off = len(labels) - 1 if offsets and len(labels) > 1 else 0
     out = {"n_points": int(n), "parameters": list(names),
            "I_range_used": [float(x.min()), float(x.max())] if n else None}
-    if n <= k:
-        return {"status": f"not fitted: {n} usable points for {k} parameters", **out}
+    if n <= k + n_off:
+        extra = f" and {n_off} floe-set offsets" if n_off else ""
+        return {"status": f"not fitted: {n} usable points for {k} parameters{extra}", **out}
+    f = _with_offsets(model, k, np.asarray(sets) if n_off else np.zeros(n, dtype=int), n_off + 1)
+    xi = np.vstack([x, np.arange(n)])
     try:
         # absolute_sigma=True: the covariance of the stated errors, scaled below.
-        popt, pcov = optimize.curve_fit(model, x, yv, p0=p0, sigma=sigma, absolute_sigma=True,
-                                        bounds=bounds, maxfev=20000)
+        popt, pcov = optimize.curve_fit(f, xi, yv, p0=[*p0, *np.zeros(n_off)], sigma=sigma, absolute_sigma=True,
+                                        bounds=([*bounds[0], *[-1.0] * n_off], [*bounds[1], *[1.0] * n_off]),
+                                        maxfev=20000)
     except (RuntimeError, ValueError) as exc:
         return {"status": f"not fitted: least squares failed ({exc})", **out}
-    resid = (yv - model(x, *popt)) / sigma
-    gof = goodness_of_fit(resid, k, min_p_value)
+    resid = (yv - f(xi, *popt)) / sigma
+    gof = goodness_of_fit(resid, k + n_off, min_p_value)
     factor = max(1.0, gof["reduced_chi2"])
     pcov = pcov * factor
     se = np.sqrt(np.diag(pcov))
     lo, hi = bounds
-    problems = _problems(names, popt, se, lo, hi)
+    problems = _problems(names, popt[:k], se[:k], lo, hi)
+    law_cov = pcov[:k, :k]
     out.update(problems=problems, relative_se_threshold=MAX_RELATIVE_SE,
                parameters_at_bound=[nm for nm, v, a, b in zip(names, popt, lo, hi) if _at_bound(v, a, b)],
                **gof, covariance_scale_factor=float(factor), covariance_scaling=COVARIANCE_SCALING,
-               covariance=np.where(np.isfinite(pcov), pcov, np.nan).tolist(), extrapolated=[],
+               covariance=np.where(np.isfinite(law_cov), law_cov, np.nan).tolist(), extrapolated=[],
                valid_for=(f"I in [{x.min():.3g}, {x.max():.3g}] only (the I range fitted); outside it the law "
                           "is an extrapolation"))
     for name, val, s in zip(names, popt, se):
         out[name] = float(val)
         out[f"{name}_se"] = float(s)
+    if offsets:
+        out.update(_offsets(labels, sets, popt[k:], pcov[k:, k:], gof, model, names, d, y, p0, bounds))
     out["status"] = "ok"
     return out
+
+
+def _offsets(labels, sets, q, cov, gof: dict, model, names, d, y, p0, bounds) -> dict:
+    """The floe sets' offsets with standard errors and the F-test of the common law against the
+    law with offsets (``floe_sets_differ``: p below 0.05 says the floe sets differ beyond their
+    errors by more than the I dependence explains)."""
+    n_sets = len(labels)
+    if n_sets < 2:
+        return {"floe_set_offsets": {str(lb): {"offset": 0.0, "se": 0.0, "n_points": int(len(d))} for lb in labels},
+                "floe_sets_differ": {"tested": False, "why": "one floe set"}}
+    a = np.vstack([np.eye(n_sets - 1), -np.ones(n_sets - 1)])  # all offsets from the free ones
+    values, se = a @ q, np.sqrt(np.diag(a @ cov @ a.T))
+    counts = np.bincount(sets, minlength=n_sets)
+    table = {str(lb): {"offset": float(v), "se": float(s), "n_points": int(c)}
+             for lb, v, s, c in zip(labels, values, se, counts)}
+    common = _fit(model, names, d, y, p0, bounds, 1e-300)
+    if "chi2" not in common or not gof["dof"] > 0:
+        return {"floe_set_offsets": table, "floe_sets_differ": {"tested": False, "why": common["status"]}}
+    df1 = n_sets - 1
+    F = ((common["chi2"] - gof["chi2"]) / df1) / (gof["chi2"] / gof["dof"])
+    p = float(stats.f.sf(F, df1, gof["dof"]))
+    return {"floe_set_offsets": table,
+            "floe_sets_differ": {"tested": True, "F": float(F), "dof": [df1, gof["dof"]], "p_value": p,
+                                 "differ": bool(p < FLOE_SETS_DIFFER_P),
+                                 "reduced_chi2_common_law": common["reduced_chi2"],
+                                 "chi2_p_value_common_law": common["chi2_p_value"]}}
 
 
 def _status(res: dict) -> dict:
@@ -195,7 +262,8 @@ def curve_se(model, params: dict, x):
 def confidence_band(model, params: dict, x, level: float = 0.95):
     """Pointwise confidence band of a fitted curve by the delta method [lower, upper]."""
     f0, se = curve_se(model, params, x)
-    half = stats.t.ppf(0.5 + level / 2, max(params["n_points"] - len(params["parameters"]), 1)) * se
+    dof = params.get("dof", params["n_points"] - len(params["parameters"]))
+    half = stats.t.ppf(0.5 + level / 2, max(dof, 1)) * se
     return f0 - half, f0 + half
 
 
@@ -208,11 +276,12 @@ def _extrapolated(res: dict, name: str, measured, rule: str) -> None:
         res.setdefault("extrapolated_why", {})[name] = f"{name} = {res[name]:.3g} outside the {rule} [{lo:.3g}, {hi:.3g}]"
 
 
-def _fit_mu(d: pd.DataFrame, min_p_value: float) -> dict:
+def _fit_mu(d: pd.DataFrame, min_p_value: float, offsets: bool = False) -> dict:
     """The mu(I) fit of the points ``d`` with its checks (see :func:`fit_mu_of_I`)."""
     y = d.mu.to_numpy()
-    p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(d.inertial_number))] if len(d) else None
-    res = _fit(rheologies.mu_of_I, MU_PARAMETERS, d, "mu", p0, ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]), min_p_value)
+    p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(d.inertial_number))] if len(d) else []
+    res = _fit(rheologies.mu_of_I, MU_PARAMETERS, d, "mu", p0, ([-1.0, -1.0, 1e-9], [3.0, 10.0, 1e3]), min_p_value,
+               offsets)
     if "mu_0" in res:
         if not res["mu_0"] < res["mu_inf"]:
             res["problems"].append(f"mu_0 = {res['mu_0']:.3g} not below mu_inf = {res['mu_inf']:.3g}")
@@ -253,29 +322,96 @@ def compare_modes(by_mode: dict, max_z: float = 2.0) -> dict:
             "agree": bool(np.max(z) <= max_z)}
 
 
+def law_shear_modes(df: pd.DataFrame, law_shear_mode: str = "pooled") -> list[str] | None:
+    """The shear modes whose rows a law is fitted to (``fit.law_shear_mode``): ``pooled`` every
+    mode (None: no row left out), ``lees_edwards`` or ``wall`` that mode, ``auto`` the
+    Lees-Edwards rows where the table has any (the rate-controlled cell shears homogeneously,
+    without walls: the local rheology), otherwise every mode."""
+    if law_shear_mode not in LAW_SHEAR_MODES:
+        raise ValueError(f"fit.law_shear_mode = {law_shear_mode!r}: allowed {', '.join(LAW_SHEAR_MODES)}")
+    if law_shear_mode == "pooled" or "shear_mode" not in df:
+        return None
+    if law_shear_mode == "auto":
+        return ["lees_edwards"] if (df.shear_mode == "lees_edwards").any() else None
+    return [law_shear_mode]
+
+
+def _law_rows(df, d, selection: dict, law_shear_mode: str) -> pd.Series:
+    """Which of the selected rows ``d`` the law takes; counts the others in ``selection``."""
+    modes = law_shear_modes(df, law_shear_mode)
+    selection["law_shear_mode"] = law_shear_mode
+    selection["law_shear_modes"] = modes if modes is not None else sorted(map(str, df.get("shear_mode", pd.Series(
+        dtype=object)).unique()))
+    law = d.shear_mode.isin(modes) if modes is not None else pd.Series(True, index=d.index)
+    selection["removed"]["other shear mode"] = int((~law).sum())
+    return law
+
+
+def points_used(df: pd.DataFrame, res: dict, y: str = "mu") -> pd.DataFrame:
+    """The rows of ``df`` a fit ``res`` took, from its own record (``selection``): the rows
+    :func:`select_points` keeps, of the law's shear modes."""
+    sel = res.get("selection", {})
+    d, _ = select_points(df, y, sel.get("include_unsteady", False), sel.get("include_quasi_static", False))
+    modes = sel.get("law_shear_modes")
+    return d[d.shear_mode.isin(modes)] if modes and "shear_mode" in d else d
+
+
+def compare_rows(res: dict, rows: pd.DataFrame) -> dict:
+    """The rows of a shear mode the law was not fitted to, against the law (with the row's floe
+    set's offset where the law has one): z = (mu - law) / sqrt(mu_se^2 + curve se^2), per row and
+    summarised; ``inside`` says whether the row's I lies in the law's I range (outside it the law
+    is extrapolated)."""
+    if not all(k in res for k in MU_PARAMETERS) or not len(rows):
+        return {"n_points": int(len(rows)), "compared": False,
+                "why": "no rows" if not len(rows) else f"no law ({res.get('status', 'no fit')})"}
+    law, law_se = curve_se(rheologies.mu_of_I, res, rows.inertial_number.to_numpy())
+    table = res.get("floe_set_offsets", {})
+    off = np.array([table.get(s, {}).get("offset", 0.0) for s in floe_sets(rows)])
+    z = (rows.mu.to_numpy() - law - off) / np.hypot(rows.mu_se.to_numpy(), law_se)
+    lo, hi = res["I_range_used"]
+    inside = (rows.inertial_number >= lo).to_numpy() & (rows.inertial_number <= hi).to_numpy()
+    listed = [{"floe_set": s, "theta_deg": None if pd.isna(t) else float(t), "I": float(i), "mu": float(m),
+               "z": float(zz), "inside_I_range": bool(ins)}
+              for s, t, i, m, zz, ins in zip(floe_sets(rows), rows.get("theta_deg", pd.Series(np.nan, index=rows.index)),
+                                             rows.inertial_number, rows.mu, z, inside)]
+    return {"compared": True, "n_points": int(len(rows)), "n_inside_I_range": int(inside.sum()),
+            "rms_z": float(np.sqrt(np.mean(z**2))), "max_abs_z": float(np.max(np.abs(z))),
+            "on_the_law": bool(np.max(np.abs(z)) <= 2.0), "rows": listed}
+
+
 def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False,
-                min_p_value: float = MIN_P_VALUE) -> dict:
-    """mu(I) fit to the rows :func:`select_points` keeps, pooled over the shear modes, and one
-    per shear mode of the table (``by_mode``, compared by :func:`compare_modes` in
-    ``mode_comparison``). Besides the goodness of fit and the per-parameter checks, ``ok`` needs
-    mu_0 < mu_inf (friction rising with I) and I_0 inside the I range of the points used
-    (otherwise the crossover is extrapolated). mu_0 and mu_inf, the limits I -> 0 and I -> inf,
-    are listed as ``extrapolated`` when they lie outside the range of the measured mu (which
-    does not by itself stop the status from being ``ok``)."""
+                min_p_value: float = MIN_P_VALUE, law_shear_mode: str = "pooled", floe_set_offsets: bool = False) -> dict:
+    """mu(I) fit to the rows :func:`select_points` keeps of the shear modes ``law_shear_mode``
+    names (:func:`law_shear_modes`), and one per shear mode of the table (``by_mode``, compared by
+    :func:`compare_modes` in ``mode_comparison``); the selected rows of the other modes are
+    compared with the law row by row (``other_modes``, :func:`compare_rows`). With
+    ``floe_set_offsets`` the law carries a constant per floe set (summing to zero, so the law is
+    that of the average floe set; ``floe_set_offsets``, ``floe_sets_differ``). Besides the
+    goodness of fit and the per-parameter checks, ``ok`` needs mu_0 < mu_inf (friction rising with
+    I) and I_0 inside the I range of the points used (otherwise the crossover is extrapolated).
+    mu_0 and mu_inf, the limits I -> 0 and I -> inf, are listed as ``extrapolated`` when they lie
+    outside the range of the measured mu (which does not by itself stop the status from being
+    ``ok``)."""
     d, selection = select_points(df, "mu", include_unsteady, include_quasi_static)
-    res = _fit_mu(d, min_p_value)
+    law = _law_rows(df, d, selection, law_shear_mode)
+    res = _fit_mu(d[law], min_p_value, floe_set_offsets)
     res["selection"] = selection
     if "shear_mode" in df:
-        res["by_mode"] = {str(m): _fit_mu(d[d.shear_mode == m], min_p_value) for m in sorted(df.shear_mode.unique())}
+        res["other_modes"] = {str(m): compare_rows(res, d[~law & (d.shear_mode == m)])
+                              for m in sorted(d[~law].shear_mode.unique())}
+        res["by_mode"] = {str(m): _fit_mu(d[d.shear_mode == m], min_p_value, floe_set_offsets)
+                          for m in sorted(df.shear_mode.unique())}
         res["mode_comparison"] = compare_modes(res["by_mode"])
     return res
 
 
 def fit_phi_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_static: bool = False,
-                 min_p_value: float = MIN_P_VALUE) -> dict:
-    """Linear and tanh phi(I) fits to the rows :func:`select_points` keeps; phi_0 (the limit
-    I -> 0) is listed as ``extrapolated`` when it lies outside the range of the measured phi."""
+                 min_p_value: float = MIN_P_VALUE, law_shear_mode: str = "pooled") -> dict:
+    """Linear and tanh phi(I) fits to the rows :func:`select_points` keeps of the shear modes
+    ``law_shear_mode`` names (as the mu(I) law's); phi_0 (the limit I -> 0) is listed as
+    ``extrapolated`` when it lies outside the range of the measured phi."""
     d, selection = select_points(df, "phi", include_unsteady, include_quasi_static)
+    d = d[_law_rows(df, d, selection, law_shear_mode)]
     phi_max = float(d.phi.max()) if len(d) else None
     lin = _fit(rheologies.phi_linear, ["phi_0", "c_phi"], d, "phi", [phi_max, 0.1], ([0.0, -10.0], [1.0, 100.0]),
                min_p_value)

@@ -186,8 +186,7 @@ def side_by_side(fitted: dict, reference: dict) -> pd.DataFrame:
 
 def points_against(rows: pd.DataFrame, fitted: dict, reference: dict) -> pd.DataFrame:
     """The points the fit used (its own selection) with ``residual``: (mu - reference) / mu_se."""
-    sel = fitted.get("selection", {})
-    points, _ = fit.select_points(rows, "mu", sel.get("include_unsteady", False), sel.get("include_quasi_static", False))
+    points = fit.points_used(rows, fitted)
     return points.assign(residual=(points.mu - rheologies.mu_of_I(points.inertial_number, **reference)) / points.mu_se)
 
 

@@ -55,8 +55,9 @@ def collect(steps_csvs, profiles_csvs, rheology_csv, profiles_csv):
 def fits(cfg, rheology_csv, version, mu_json, phi_json):
     df = pd.read_csv(rheology_csv)
     d = df[df.version == version]
-    options = (cfg["fit"]["include_unsteady"], cfg["fit"]["include_quasi_static"], cfg["fit"]["min_p_value"])
-    mu = fit.fit_mu_of_I(d, *options)
+    f = cfg["fit"]
+    options = (f["include_unsteady"], f["include_quasi_static"], f["min_p_value"], f["law_shear_mode"])
+    mu = fit.fit_mu_of_I(d, *options, floe_set_offsets=f["floe_set_offsets"])
     phi = fit.fit_phi_of_I(d, *options)
     for res in (mu, phi):
         res["version"] = version

@@ -8,7 +8,7 @@ import pytest
 import yaml
 from numpy.testing import assert_allclose
 
-from floerheo import config, contact, disk, preflight
+from floerheo import config, contact, disk, fit, preflight
 
 from .conftest import REPO
 
@@ -591,3 +591,23 @@ def test_shear_modes_and_the_view_of_one_mode(raw_default_cfg):
     wall = config.for_mode(cfg, "wall")
     with pytest.raises(ValueError, match=r"^shear_mode 'lees_edwards' is not run by this config \('wall'\)$"):
         config.for_mode(wall, "lees_edwards")
+
+
+def test_law_shear_mode_must_be_a_mode_the_config_runs(raw_default_cfg):
+    raw = copy.deepcopy(raw_default_cfg)
+    raw["shear_mode"] = "wall"
+    raw.setdefault("fit", {})["law_shear_mode"] = "lees_edwards"
+    with pytest.raises(config.ConfigError, match="fit.law_shear_mode = 'lees_edwards' names a shear mode this "
+                                                 "config does not run"):
+        config.validate(raw)
+    raw["fit"]["law_shear_mode"] = "both"
+    with pytest.raises(config.ConfigError, match="fit.law_shear_mode = 'both' is outside the allowed range one of "
+                                                 "'auto', 'lees_edwards', 'wall', 'pooled'"):
+        config.validate(raw)
+    assert config.validate(raw_default_cfg)["fit"]["law_shear_mode"] == "auto"
+    assert config.validate(raw_default_cfg)["fit"]["floe_set_offsets"] is True
+
+
+def test_the_law_shear_modes_of_the_schema_are_the_fit_modules():
+    assert tuple(config.load_schema()["properties"]["fit"]["properties"]["law_shear_mode"]["enum"]) == \
+        fit.LAW_SHEAR_MODES

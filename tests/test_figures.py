@@ -382,3 +382,25 @@ def test_gamma_dot_vs_fsd_of_a_lees_edwards_table_colours_by_target_I(tmp_path):
     drawn = [c for c in fig.axes[0].collections if (c.get_gid() or "").startswith("points|")]
     assert sum(len(c.get_offsets()) for c in drawn) == len(le)
     assert fig.axes[-1].get_ylabel() == r"$\log_{10} I_{target}$" and "not shown" not in fig._suptitle.get_text()
+
+
+def test_mu_of_I_says_which_rows_the_law_took_its_offsets_and_the_other_mode(tmp_path):
+    df = _table(modes=("wall", "lees_edwards"))
+    mu_fit = fit.fit_mu_of_I(df, law_shear_mode="auto", floe_set_offsets=True)
+    fig = figures.mu_of_I(df, mu_fit, tmp_path / "mu_I.png", "A")
+    (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
+    text = " ".join(status.get_text().split())
+    assert "law fitted to the Lees-Edwards rows (fit.law_shear_mode: auto)" in text
+    values = [o["offset"] for o in mu_fit["floe_set_offsets"].values()]
+    test = mu_fit["floe_sets_differ"]
+    assert (f"floe-set offsets {min(values):+.3f} to {max(values):+.3f} "
+            f"({'differ' if test['differ'] else 'do not differ'} beyond the errors: F-test p = {test['p_value']:.2g})"
+            in text)
+    wall = mu_fit["other_modes"]["wall"]
+    assert f"wall-driven rows against the law: {wall['n_points']}, largest |z| {wall['max_abs_z']:.2g}" in text
+    # The curve is the law fitted to the Lees-Edwards rows only.
+    (curve,) = _artists(fig, "fit|")[next(iter(_artists(fig, "fit|")))]
+    x, _ = _xy(curve)
+    used = fit.points_used(df, mu_fit)
+    assert set(used.shear_mode) == {"lees_edwards"}
+    assert_allclose([x.min(), x.max()], [used.inertial_number.min(), used.inertial_number.max()], rtol=1e-9)

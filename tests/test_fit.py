@@ -186,7 +186,10 @@ def test_selection_counts_every_criterion_and_excludes_unsteady_rows_by_default(
     kept, sel = fit.select_points(df, include_unsteady=True, include_quasi_static=True)
     assert len(kept) == 38
     res = fit.fit_mu_of_I(df)
-    assert res["status"] == "ok" and res["n_points"] == 30 and res["selection"] == fit.select_points(df)[1]
+    expected = fit.select_points(df)[1]
+    expected["removed"]["other shear mode"] = 0  # the law's shear modes: a table without the column has one
+    expected.update(law_shear_mode="pooled", law_shear_modes=[])
+    assert res["status"] == "ok" and res["n_points"] == 30 and res["selection"] == expected
     for name, true in TRUE_MU.items():
         assert abs(res[name] - true) < 4 * res[f"{name}_se"], name
 
@@ -244,14 +247,15 @@ def test_fit_records_name_the_models_and_the_selection():
     mu = fit.fit_mu_of_I(df, include_quasi_static=True)
     assert mu["model"] == "mu = mu_0 + (mu_inf - mu_0) / (I_0 / I + 1)"
     assert mu["selection"] == {"n_rows": 60, "removed": {"not usable": 0, "not steady": 5, "I <= 0": 0,
-                                                         "no positive finite mu_se": 0},
-                               "unusable_reasons": {}, "include_unsteady": False, "include_quasi_static": True}
+                                                         "no positive finite mu_se": 0, "other shear mode": 0},
+                               "unusable_reasons": {}, "include_unsteady": False, "include_quasi_static": True,
+                               "law_shear_mode": "pooled", "law_shear_modes": []}
     assert mu["relative_se_threshold"] == fit.MAX_RELATIVE_SE and mu["n_points"] == 55
     phi = fit.fit_phi_of_I(df, include_unsteady=True)
     assert phi["linear"]["model"] == "phi = phi_0 - c_phi I"
     assert phi["tanh"]["model"] == "phi = phi_0 - c_1 tanh(c_2 I^(1/2))"
     assert phi["selection"]["removed"] == {"not usable": 0, "quasi-static": 5, "I <= 0": 0,
-                                           "no positive finite phi_se": 0}
+                                           "no positive finite phi_se": 0, "other shear mode": 0}
     assert phi["selection"]["include_unsteady"] is True and phi["selection"]["include_quasi_static"] is False
     assert {"phi_0", "c_phi", "phi_0_se", "c_phi_se"} <= set(phi["linear"])
     assert {"phi_0", "c_1", "c_2", "c_1_se", "c_2_se"} <= set(phi["tanh"])
@@ -408,3 +412,84 @@ def test_mode_comparison_finds_a_shift_and_says_why_it_cannot_compare():
                                       "why": "no fit of each mode (wall: not fitted: 0 usable points for 3 parameters)"}
     assert res["pooled"]["shear_modes"] == {"lees_edwards": 30}
     assert fit.compare_modes({"wall": res["by_mode"]["lees_edwards"]})["why"] == "one shear mode only"
+
+
+def _floe_sets(rng, offsets, noise=0.005, n=15):
+    """One synthetic table per floe set (alpha, beta), each on the law plus its offset."""
+    parts = []
+    for (alpha, beta), off in zip([(1.2, 20.0), (1.2, 30.0), (1.8, 20.0), (1.8, 30.0)], offsets):
+        part = _synthetic(rng, n=n, noise=noise, I=np.logspace(-3, 0.3, n)).assign(alpha=alpha, beta=beta)
+        part["mu"] += off
+        parts.append(part)
+    return pd.concat(parts, ignore_index=True)
+
+
+def test_floe_set_offsets_are_recovered_and_the_f_test_says_when_sets_differ():
+    true = [0.03, -0.01, -0.02, 0.0]  # summing to zero: the law is the average floe set's
+    df = _floe_sets(np.random.default_rng(31), true)
+    res = fit.fit_mu_of_I(df, floe_set_offsets=True)
+    assert res["status"] == "ok", res["status"]
+    assert res["dof"] == 60 - 3 - 3 and len(res["covariance"]) == 3  # the law's covariance block
+    for name, value in TRUE_MU.items():
+        assert abs(res[name] - value) < 4 * res[f"{name}_se"], name
+    offsets = res["floe_set_offsets"]
+    assert list(offsets) == ["alpha 1.2, beta 20 m", "alpha 1.2, beta 30 m", "alpha 1.8, beta 20 m",
+                             "alpha 1.8, beta 30 m"]
+    assert sum(o["offset"] for o in offsets.values()) == pytest.approx(0.0, abs=1e-12)
+    for o, t in zip(offsets.values(), true):
+        assert o["n_points"] == 15 and 0 < o["se"] < 0.004 and abs(o["offset"] - t) < 4 * o["se"]
+    test = res["floe_sets_differ"]
+    assert test["tested"] and test["differ"] and test["p_value"] < 1e-10 and test["dof"] == [3, 54]
+    common = fit.fit_mu_of_I(df)  # one common law to every set: a poor fit, as the F-test says
+    assert common["status"].startswith("poor fit") and "floe_set_offsets" not in common
+    assert test["reduced_chi2_common_law"] == pytest.approx(common["reduced_chi2"])
+    # Sets on one law: offsets within their errors, the F-test finds no difference.
+    same = fit.fit_mu_of_I(_floe_sets(np.random.default_rng(32), [0.0] * 4), floe_set_offsets=True)
+    assert same["status"] == "ok" and not same["floe_sets_differ"]["differ"]
+    assert all(abs(o["offset"]) < 3 * o["se"] for o in same["floe_set_offsets"].values())
+    # One floe set: nothing to offset.
+    one = fit.fit_mu_of_I(df[(df.beta == 20.0) & (df.alpha == 1.2)], floe_set_offsets=True)
+    assert one["floe_sets_differ"] == {"tested": False, "why": "one floe set"} and one["dof"] == 12
+    # Too few points for the law and the offsets.
+    few = fit.fit_mu_of_I(df.groupby(["alpha", "beta"]).head(1), floe_set_offsets=True)
+    assert few["status"] == "not fitted: 4 usable points for 3 parameters and 3 floe-set offsets"
+
+
+def test_law_shear_mode_picks_the_rows_and_the_other_mode_is_compared_row_by_row():
+    df = _two_modes(np.random.default_rng(33), shift=0.05)  # the Lees-Edwards rows 0.05 above the wall's
+    auto = fit.fit_mu_of_I(df, law_shear_mode="auto")
+    assert auto["status"] == "ok" and auto["pooled"]["shear_modes"] == {"lees_edwards": 30}
+    assert auto["selection"]["law_shear_modes"] == ["lees_edwards"]
+    assert auto["selection"]["removed"]["other shear mode"] == 30
+    assert abs(auto["mu_0"] - (TRUE_MU["mu_0"] + 0.05)) < 4 * auto["mu_0_se"]
+    wall = auto["other_modes"]["wall"]
+    assert wall["compared"] and wall["n_points"] == 30 and wall["n_inside_I_range"] == 30 and not wall["on_the_law"]
+    z = np.array([r["z"] for r in wall["rows"]])
+    assert np.median(z) == pytest.approx(-0.05 / 0.01, abs=1.0)  # 0.05 below the law in se of 0.01
+    assert wall["rms_z"] == pytest.approx(np.sqrt(np.mean(z**2))) and wall["max_abs_z"] == pytest.approx(np.abs(z).max())
+    assert fit.fit_mu_of_I(df, law_shear_mode="wall")["pooled"]["shear_modes"] == {"wall": 30}
+    pooled = fit.fit_mu_of_I(df, law_shear_mode="pooled")
+    assert pooled["n_points"] == 60 and pooled["other_modes"] == {}
+    assert fit.points_used(df, auto).index.equals(df.index[df.shear_mode == "lees_edwards"])
+    # auto without Lees-Edwards rows: every row; a mode outside the enum is refused.
+    walls = df[df.shear_mode == "wall"]
+    assert fit.fit_mu_of_I(walls, law_shear_mode="auto")["n_points"] == 30
+    with pytest.raises(ValueError, match="fit.law_shear_mode = 'both': allowed auto, lees_edwards, wall, pooled"):
+        fit.fit_mu_of_I(df, law_shear_mode="both")
+    # The phi fits take the law's rows too.
+    phi = fit.fit_phi_of_I(df, law_shear_mode="auto")
+    assert phi["linear"]["n_points"] == 30 and phi["selection"]["removed"]["other shear mode"] == 30
+
+
+def test_rows_outside_the_law_range_are_marked_extrapolated():
+    df = _two_modes(np.random.default_rng(34), I_wall=np.logspace(-4, -2, 30))
+    le = df.shear_mode == "lees_edwards"
+    df.loc[le, "inertial_number"] = np.logspace(-2.5, 0, le.sum())
+    df.loc[le, "mu"] = rheologies.mu_of_I(df.loc[le, "inertial_number"], *TRUE_MU.values())
+    res = fit.fit_mu_of_I(df, law_shear_mode="auto")
+    rows = res["other_modes"]["wall"]["rows"]
+    lo = res["I_range_used"][0]
+    assert [r["inside_I_range"] for r in rows] == [r["I"] >= lo for r in rows]
+    assert 0 < res["other_modes"]["wall"]["n_inside_I_range"] < 30
+    nolaw = fit.compare_rows({"status": "not fitted: 0 usable points for 3 parameters"}, df[~le])
+    assert nolaw == {"n_points": 30, "compared": False, "why": "no law (not fitted: 0 usable points for 3 parameters)"}

@@ -47,7 +47,8 @@ def sweep(tmp_path_factory):
     df = pd.concat(parts + [odd], ignore_index=True)
     folder = tmp_path_factory.mktemp("sweep")
     df.to_csv(folder / "rheology.csv", index=False)
-    cfg = {"fit": {"include_unsteady": False, "include_quasi_static": False, "min_p_value": fit.MIN_P_VALUE}}
+    cfg = {"fit": {"include_unsteady": False, "include_quasi_static": False, "min_p_value": fit.MIN_P_VALUE,
+                   "law_shear_mode": "auto", "floe_set_offsets": True}}
     fits = {}
     for v in ("A", "B"):
         stages.fits(cfg, folder / "rheology.csv", v, folder / f"mu_{v}.json", folder / f"phi_{v}.json")
