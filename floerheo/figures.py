@@ -123,17 +123,20 @@ def _inside(ax, df, x, y) -> pd.Series:
     return (df[x] >= x0) & (df[x] <= x1) & (df[y] >= y0) & (df[y] <= y1)
 
 
-def _legend(ax, df, colours, extra=(), **kw):
+def _legend(ax, df, colours, extra=(), law_modes=None, **kw):
     """Legend: one entry per (shear mode, state) drawn with its count and glyph, the reasons of
     the unusable rows, one colour swatch per floe set, then ``extra`` handles (curves, the count
-    of rows left out)."""
+    of rows left out). The steady flowing rows of a mode outside ``law_modes`` (the modes a law
+    was fitted to) are labelled as not in the fit."""
     state, mode, handles = point_state(df), _modes(df), []
     for md in sorted(mode.unique(), key=lambda m: m != "wall"):
         for st in STATES:
             n = int(((state == st) & (mode == md)).sum())
             if n:
+                aside = ", not in the fit (other shear mode)" if (st == "steady" and law_modes
+                                                                  and md not in law_modes) else ""
                 handles.append(Line2D([], [], ls="", **marker_style(st, md, "k"),
-                                      label=f"{MODE_NAMES.get(md, md)}, {STATE_NAMES[st]} ({n})"))
+                                      label=f"{MODE_NAMES.get(md, md)}, {STATE_NAMES[st]} ({n}{aside})"))
     bad = df[state == "unusable"]
     if len(bad):
         reasons = ", ".join(f"{r} ({n})" for r, n in bad.unusable_reason.fillna("").value_counts().items())
@@ -195,14 +198,14 @@ def _against_I(df: pd.DataFrame, y: str):
     return fig, ax, d, colours
 
 
-def _finish_against_I(ax, df: pd.DataFrame, y: str, colours, extra) -> None:
+def _finish_against_I(ax, df: pd.DataFrame, y: str, colours, extra, law_modes=None) -> None:
     """Legend of an against-I figure once its limits are set: the rows inside the axes by mode
     and state, and the rest counted by :func:`left_out`."""
     positive, finite = df.inertial_number > 0, np.isfinite(df[y])
     inside = positive & finite & _inside(ax, df, "inertial_number", y)
     note = left_out(df, inside, {"with I <= 0 (log axis)": ~positive, f"with {y} not finite": ~finite,
                                  "outside the axes": ~inside})
-    _legend(ax, df[inside], colours, extra + ([note] if note else []))
+    _legend(ax, df[inside], colours, extra + ([note] if note else []), law_modes=law_modes)
 
 
 def _length_definition(df: pd.DataFrame) -> str:
@@ -307,7 +310,7 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
     ax.set_title(f"version {version}", fontsize=10)
     text = "\n".join(t for t in (_fit_text("fit", fit_result), _law_text(fit_result), _mode_text(fit_result)) if t)
     ax.text(0.0, -0.16, text, transform=ax.transAxes, va="top", fontsize=7, gid="status")
-    _finish_against_I(ax, df, "mu", colours, extra)
+    _finish_against_I(ax, df, "mu", colours, extra, fit_result.get("selection", {}).get("law_shear_modes"))
     return _save(fig, path)
 
 
@@ -323,7 +326,7 @@ def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str):
     ax.set_ylabel(r"concentration $\phi$ (sheared region)")
     ax.set_title(f"version {version}", fontsize=10)
     ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, gid="status")
-    _finish_against_I(ax, df, "phi", colours, extra)
+    _finish_against_I(ax, df, "phi", colours, extra, fits.get("selection", {}).get("law_shear_modes"))
     return _save(fig, path)
 
 

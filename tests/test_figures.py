@@ -397,6 +397,8 @@ def test_mu_of_I_says_which_rows_the_law_took_its_offsets_and_the_other_mode(tmp
             f"({'differ' if test['differ'] else 'do not differ'} beyond the errors: F-test p = {test['p_value']:.2g})"
             in text)
     wall = mu_fit["other_modes"]["wall"]
+    n_wall = int(((figures.point_state(df) == "steady") & (df.shear_mode == "wall")).sum())
+    assert f"wall-driven, steady, flowing ({n_wall}, not in the fit (other shear mode))" in _legend_labels(fig)
     assert f"wall-driven rows against the law: {wall['n_points']}, largest |z| {wall['max_abs_z']:.2g}" in text
     # The curve is the law fitted to the Lees-Edwards rows only.
     (curve,) = _artists(fig, "fit|")[next(iter(_artists(fig, "fit|")))]

@@ -1,8 +1,8 @@
 """Turn work/runs.csv (run.py) into README.md, pareto.png and results.csv.
 
-Beside each number the report keeps the one this benchmark measured before the reduction
-changed (before/summary.csv and before/results.csv, commit 3af8421: boundary rate, block
-errors, control volume from the top body's lower line, the former blow-up guard).
+Beside each number the report keeps the one this benchmark measured before the engine and the
+cell changed (before/summary.csv and before/results.csv, commit BEFORE_COMMIT; BEFORE_MADE_WITH
+says how those were made).
 
     .venv/bin/python bench/accuracy/report.py
 """
@@ -31,6 +31,15 @@ from floerheo import fidelity  # noqa: E402
 QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "gamma_dot_layer_per_s": "gamma_dot_layer_se",
               "gamma_dot_per_s": "gamma_dot_se", "phi": "phi_se", "inertial_number": "inertial_number_se"}
 BEFORE = HERE / "before"
+# The commit whose numbers are in before/, and what has changed since.
+BEFORE_COMMIT = "9f6a61d"
+BEFORE_MADE_WITH = (
+    "made with `pair_style granular` (then the default contact), `fix enforce2d`, the top body's force "
+    "through a per-step variable, the blow-up guard on F_n / k_n against r_min and the reduction from "
+    "floe and contact frames. Since then: the 2D floe contact `pair_style floe2d` is the default "
+    "(numerics.contact_pair; same law, tests/test_floe2d.py), no enforce2d with it, the top force as numbers "
+    "per theta step, the guard on each contact's overlap against its own limit (compute floe/overlap) and the "
+    "in-situ reduction (compute floe/contact_sums; agrees with the frame-based one to 1e-6)")
 
 
 def summarise(runs: pd.DataFrame) -> pd.DataFrame:
@@ -148,12 +157,8 @@ def main():
         f"truncated distribution (reduce.inertial_length = {length_def}); the reference table also gives I with "
         "the boundary rate.",
         "",
-        "**Before.** Columns marked *before* are this benchmark's numbers as committed in 3af8421 "
-        "(`before/summary.csv`, `before/results.csv`), made with the former reduction (boundary rate, control "
-        "volume up to the top body's lower line, block-averaged errors, no steady flag) and the former blow-up "
-        "guard (a floe moving 0.1 d_min in one step). Since then: control volume between the force-weighted "
-        "contact lines, the layer rate in I, the exact truncated d_a, autocorrelation-time errors, the steady "
-        "and usability flags (reduce.py), and the overlap and energy guard (inputs/include/guard.lmp).",
+        f"**Before.** Columns marked *before* are this benchmark's numbers as committed in {BEFORE_COMMIT} "
+        f"(`before/summary.csv`, `before/results.csv`), {BEFORE_MADE_WITH}.",
         "",
         "![Pareto front](pareto.png)",
         "",
@@ -177,7 +182,7 @@ def main():
         "## Cost and mean error per setting",
         "",
         "mean abs(d mu)/mu_ref over the five theta steps, and over the two flowing ones (27, 30 deg); *before*: the "
-        "same from 3af8421.",
+        f"same from {BEFORE_COMMIT}.",
         "",
         "| setting | CPU s / run | before | speed-up vs reference | mean abs(d mu)/mu_ref [%] | noise [%] | before [%] | "
         "at 27-30 deg [%] | before [%] | mean abs(d p_c)/p_c [%] | mean abs(d phi) | on the Pareto front |",
@@ -259,7 +264,7 @@ def plot_pareto(per, per0, front, n_theta):
         if r.variant in per0.index:
             b = per0.loc[r.variant]
             ax.plot([b.cpu_s, r.cpu_s], [100 * b.mu_rel_error, 100 * r.mu_rel_error], ":", color="0.6", lw=0.7)
-    ax.plot(per0.cpu_s, 100 * per0.mu_rel_error, "x", color="0.6", ms=5, label="before (3af8421)")
+    ax.plot(per0.cpu_s, 100 * per0.mu_rel_error, "x", color="0.6", ms=5, label=f"before ({BEFORE_COMMIT})")
     for v in per0.index.difference(per.index):  # not rerun: named in grey
         ax.annotate(v, (per0.loc[v, "cpu_s"], 100 * per0.loc[v, "mu_rel_error"]), fontsize=6, color="0.5",
                     xytext=(3, -8), textcoords="offset points")
@@ -286,19 +291,18 @@ def reading(s, d, per, per0, per_flow, per0_flow, ref, ref0, sd) -> list[str]:
     out = ["**What moved.**"]
     if left_out:
         out.append(f"- Rerun here: {', '.join(f'`{v}`' for v in per.index)}; not rerun (the shared machine's time "
-                   f"ran out): {left_out}, whose *before* numbers above stand for the former reduction only.")
+                   f"ran out): {left_out}, whose *before* numbers above stand for the former engine and cell only.")
     out += [
         f"- The reference's mu moved by {d_mu_ref.min():.3f}-{d_mu_ref.max():.3f} between theta steps "
         f"(largest at {d_mu_ref.idxmax():g} deg, {z.max():.1f} times the two errors combined), its p_c by "
         f"{(ref.p_c_Pa - ref0.p_c_Pa).abs().max():.0f} Pa at most. "
-        + ("Within twice the noise: the packs are prepared anew and trajectories part chaotically (the guard's "
-           "contact evaluation alone moves one at round-off level), which accounts for it."
+        + ("Within twice the noise: the contact's arithmetic differs at round-off level between the pair "
+           "styles, and the chaotic trajectories part, which accounts for it."
            if z.max() <= 2 else "Beyond twice the noise at that step."),
-        f"- Noise: the within-run errors are now autocorrelation-time estimates; the reference's relative error "
-        f"on mu is {noise:.1f} % per point on average (before, block averaging: {noise0:.1f} %).",
+        f"- Noise: the reference's relative error on mu is {noise:.1f} % per point on average (before: "
+        f"{noise0:.1f} %).",
         f"- Rates: the layer rate is {rate_ratio.min():.2f}-{rate_ratio.max():.2f} x the boundary rate V_top / L_x2 "
-        "at the reference's theta steps, and I (layer rate) exceeds I (boundary rate) by as much; the boundary "
-        "rate is the one comparable with the *before* column.",
+        "at the reference's theta steps, and I (layer rate) exceeds I (boundary rate) by as much.",
         f"- Steady flag: {n_steady:.0f} of {n_ref:.0f} reference points pass the steady test (no drift of V_top "
         "within its error, momentum balance): the stress-controlled cell, stepped up in theta, creeps or "
         "accelerates through most windows, and a fit of the workflow would leave those points out.",
