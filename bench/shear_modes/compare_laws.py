@@ -44,8 +44,10 @@ def section(bench: dict, demo: dict, rows: pd.DataFrame) -> list[str]:
     lo, hi = max(b_lo, d_lo), min(b_hi, d_hi)
     out = [HEADING, "",
            "Made by `.venv/bin/python bench/shear_modes/compare_laws.py` from `results.csv` (refitted by the present "
-           "fit) and `demo_fit_A.json` (version A's `mu_I_fit.json` of the demo run the top-level README describes); "
-           "no new runs. Curves' standard errors by the delta method from each fit's covariance.", "",
+           "fit, one law common to both floe sets: with a floe-set offset its 5 points would leave 1 degree of "
+           "freedom) and `demo_fit_A.json` (version A's `mu_I_fit.json` of the demo run the top-level README "
+           "describes: the Lees-Edwards rows with floe-set offsets, its curve the average floe set's); no new runs. "
+           "Curves' standard errors by the delta method from each fit's covariance.", "",
            f"- this benchmark: {bench['n_points']} points over I = {b_lo:.3g}-{b_hi:.3g}: {_law(bench)} "
            f"(reduced chi2 {bench['reduced_chi2']:.2g}; {bench['status']})",
            f"- demo, version A: {demo['n_points']} points over I = {d_lo:.3g}-{d_hi:.3g}: {_law(demo)} "
@@ -75,7 +77,7 @@ def section(bench: dict, demo: dict, rows: pd.DataFrame) -> list[str]:
     fine = np.geomspace(lo, hi, 50)
     (fb50, sb50), (fd50, sd50) = _at(bench, fine), _at(demo, fine)
     worst = float(np.max(np.abs(fd50 - fb50) / np.hypot(sb50, sd50)))
-    out += ["", f"Reading: where both were measured (I = {lo:.3g}-{hi:.3g}, 50 points) the two laws differ by up to "
+    out += ["", f"Reading: where both were measured (I = {lo:.3g}-{hi:.3g}, on a grid of 50 values) the two laws differ by up to "
             f"{worst:.1f} combined standard errors; "
             f"below I = {d_lo:.3g} the demo's law is an extrapolation and misses this benchmark's points by up to "
             f"{float(np.max(np.abs(z[~inside]))) if (~inside).any() else float('nan'):.1f} combined standard errors. "
