@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes bench-preparation crosscheck
+.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes bench-preparation bench-paper-scale crosscheck
 
 all: demo
 
@@ -67,6 +67,11 @@ lint: setup
 
 # Benchmarks (long; not part of the tests). Each rewrites bench/<name>/README.md.
 bench: bench-throughput bench-skip bench-stability bench-accuracy bench-shear-modes
+
+# The published experiment at its own size, resumable (bench/paper_scale/README.md).
+bench-paper-scale: setup
+	$(BIN)/python bench/paper_scale/run.py
+	$(BIN)/python bench/paper_scale/report.py
 
 bench-accuracy: setup
 	$(BIN)/python bench/accuracy/run.py --replicas 2 --jobs $(CORES)

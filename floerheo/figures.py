@@ -133,8 +133,8 @@ def _legend(ax, df, colours, extra=(), law_modes=None, **kw):
         for st in STATES:
             n = int(((state == st) & (mode == md)).sum())
             if n:
-                aside = ", not in the fit (other shear mode)" if (st == "steady" and law_modes
-                                                                  and md not in law_modes) else ""
+                aside = ("" if st != "steady" or not law_modes else
+                         ", fitted" if md in law_modes else ", not in the fit (other shear mode)")
                 handles.append(Line2D([], [], ls="", **marker_style(st, md, "k"),
                                       label=f"{MODE_NAMES.get(md, md)}, {STATE_NAMES[st]} ({n}{aside})"))
     bad = df[state == "unusable"]
@@ -267,8 +267,9 @@ def _law_text(fit_result: dict) -> str:
     if len(offsets) > 1 and test.get("tested"):
         values = [o["offset"] for o in offsets.values()]
         parts.append(f"floe-set offsets {min(values):+.3f} to {max(values):+.3f} "
-                     f"({'differ' if test['differ'] else 'do not differ'} beyond the errors: F-test p = "
-                     f"{test['p_value']:.2g}); the curve is the average floe set's")
+                     f"(the sets {'differ' if test['differ'] else 'do not differ'} beyond their errors: chi2 "
+                     f"difference p = {test['p_value']:.2g}, {'' if test['robust'] else 'not '}robust to leaving "
+                     f"one point out); the black curve is the average floe set's, the thin ones each set's")
     for mode, cmp in fit_result.get("other_modes", {}).items():
         if cmp.get("compared"):
             outside = cmp["n_points"] - cmp["n_inside_I_range"]
@@ -278,6 +279,21 @@ def _law_text(fit_result: dict) -> str:
     return textwrap.fill("; ".join(parts), 100, break_on_hyphens=False) if parts else ""
 
 
+def _floe_set_laws(ax, fit_result: dict, colours: dict) -> list:
+    """Each floe set's law (the average set's plus its offset) as a thin line in the set's colour
+    over the law's I range, when the law has floe-set offsets; one legend handle for them."""
+    offsets = fit_result.get("floe_set_offsets", {})
+    if len(offsets) < 2 or not all(k in fit_result for k in fit.MU_PARAMETERS):
+        return []
+    grid = np.logspace(*np.log10(fit_result["I_range_used"]), 100)
+    law = rheologies.mu_of_I(grid, *(fit_result[k] for k in fit.MU_PARAMETERS))
+    for (a, b), c in colours.items():
+        o = offsets.get(f"alpha {a:g}, beta {b:g} m")
+        if o is not None:
+            ax.plot(grid, law + o["offset"], "-", color=c, lw=0.8, alpha=0.8, gid=f"floe_set_law|{a:g}|{b:g}")
+    return [Line2D([], [], ls="-", lw=0.8, color="0.4", label="each floe set's law (its offset)")]
+
+
 def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
     fig, ax, d, colours = _against_I(df, "mu")
     curve = draw_fit(ax, rheologies.mu_of_I, fit_result, r"$\mu(I)$ fit")
@@ -285,7 +301,7 @@ def mu_of_I(df: pd.DataFrame, fit_result: dict, path, version: str):
         curve.set_label(r"$\mu(I)$ on I = %.2g-%.2g only: $\mu_0$=%.3f, $\mu_\infty$=%.3f, $I_0$=%.2g, 95 %% band"
                         % (*fit_result["I_range_used"], *(fit_result[k] for k in fit.MU_PARAMETERS))
                         + _fit_flaws(fit_result))
-    extra = [curve]
+    extra = [curve] + _floe_set_laws(ax, fit_result, colours)
     mu_vp = rheologies.hibler_vp_mu(2.0)
     extra.append(ax.axhline(mu_vp, color="tab:red", ls="--", lw=1, label=f"Hibler VP, e = 2: $\\mu$ = {mu_vp:g}"))
     flowing = d[point_state(d).isin(["steady", "unsteady"]) & np.isfinite(d.v_fluct_rms_m_s)]
@@ -322,6 +338,8 @@ def phi_of_I(df: pd.DataFrame, fits: dict, path, version: str):
         res = fits.get(key, {})
         extra.append(draw_fit(ax, model, res, res.get("model", key), styles=style))
         lines.append(_fit_text(key, {**res, "selection": fits.get("selection", {})}))
+    if fits.get("selection", {}).get("law_shear_modes"):
+        lines.append(_law_text({"selection": fits["selection"]}))
     _limits_from_usable(ax, d, "phi")
     ax.set_ylabel(r"concentration $\phi$ (sheared region)")
     ax.set_title(f"version {version}", fontsize=10)

@@ -22,6 +22,8 @@ modes' laws where their I ranges overlap."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 from scipy import optimize, stats
@@ -161,37 +163,68 @@ def _with_offsets(model, k: int, sets: np.ndarray, n_sets: int):
     return f
 
 
+@dataclass
+class _Solution:
+    """A weighted least-squares solution: the model with its offsets, the data and the result."""
+    f: object
+    xi: np.ndarray
+    y: np.ndarray
+    sigma: np.ndarray
+    popt: np.ndarray
+    pcov: np.ndarray
+    labels: np.ndarray
+    sets: np.ndarray
+    n_offsets: int
+
+    @property
+    def residuals(self) -> np.ndarray:
+        return (self.y - self.f(self.xi, *self.popt)) / self.sigma
+
+
+def _n_offsets(d: pd.DataFrame, offsets: bool) -> int:
+    return max(floe_sets(d).nunique() - 1, 0) if offsets and len(d) else 0
+
+
+def _solve(model, k: int, d: pd.DataFrame, y: str, p0, bounds, offsets: bool) -> _Solution:
+    """``model`` (k parameters; with ``offsets`` plus one per floe set, :func:`_with_offsets`)
+    fitted to ``d[y]`` against I, weighted by ``d[y_se]``; raises RuntimeError or ValueError when
+    least squares fails."""
+    x, yv, sigma = d.inertial_number.to_numpy(), d[y].to_numpy(), d[f"{y}_se"].to_numpy()
+    labels, sets = np.unique(floe_sets(d).to_numpy(dtype=str), return_inverse=True)
+    n_off = _n_offsets(d, offsets)
+    f = _with_offsets(model, k, sets if n_off else np.zeros(len(x), dtype=int), n_off + 1)
+    xi = np.vstack([x, np.arange(len(x))])
+    # absolute_sigma=True: the covariance of the stated errors (scaled by the caller).
+    popt, pcov = optimize.curve_fit(f, xi, yv, p0=[*p0, *np.zeros(n_off)], sigma=sigma, absolute_sigma=True,
+                                    bounds=([*bounds[0], *[-1.0] * n_off], [*bounds[1], *[1.0] * n_off]),
+                                    maxfev=20000)
+    return _Solution(f, xi, yv, sigma, popt, pcov, labels, sets, n_off)
+
+
 def _fit(model, names, d, y, p0, bounds, min_p_value: float, offsets: bool = False) -> dict:
     """Weighted least squares of ``model`` to ``d[y]`` against I; with ``offsets``, plus a constant
     per floe set (:func:`_with_offsets`), reported in ``floe_set_offsets`` and tested against the
-    common law in ``floe_sets_differ`` (F-test of the nested fits)."""
-    x, yv, sigma = d.inertial_number.to_numpy(), d[y].to_numpy(), d[f"{y}_se"].to_numpy()
-    labels, sets = np.unique(floe_sets(d).to_numpy(dtype=str), return_inverse=True) if len(d) else ([], [])
+    common law in ``floe_sets_differ`` (:func:`_offsets`)."""
+    x = d.inertial_number.to_numpy()
     n, k = len(x), len(names)
-    n_off = len(labels) - 1 if offsets and len(labels) > 1 else 0
+    n_off = _n_offsets(d, offsets)
     out = {"n_points": int(n), "parameters": list(names),
            "I_range_used": [float(x.min()), float(x.max())] if n else None}
     if n <= k + n_off:
         extra = f" and {n_off} floe-set offsets" if n_off else ""
-        return {"status": f"not fitted: {n} usable points for {k} parameters{extra}", **out}
-    f = _with_offsets(model, k, np.asarray(sets) if n_off else np.zeros(n, dtype=int), n_off + 1)
-    xi = np.vstack([x, np.arange(n)])
+        return {"status": f"not fitted: {n} selected points for {k} parameters{extra}", **out}
     try:
-        # absolute_sigma=True: the covariance of the stated errors, scaled below.
-        popt, pcov = optimize.curve_fit(f, xi, yv, p0=[*p0, *np.zeros(n_off)], sigma=sigma, absolute_sigma=True,
-                                        bounds=([*bounds[0], *[-1.0] * n_off], [*bounds[1], *[1.0] * n_off]),
-                                        maxfev=20000)
+        sol = _solve(model, k, d, y, p0, bounds, offsets)
     except (RuntimeError, ValueError) as exc:
         return {"status": f"not fitted: least squares failed ({exc})", **out}
-    resid = (yv - f(xi, *popt)) / sigma
-    gof = goodness_of_fit(resid, k + n_off, min_p_value)
+    gof = goodness_of_fit(sol.residuals, k + n_off, min_p_value)
     factor = max(1.0, gof["reduced_chi2"])
-    pcov = pcov * factor
+    pcov = sol.pcov * factor
     se = np.sqrt(np.diag(pcov))
     lo, hi = bounds
-    problems = _problems(names, popt[:k], se[:k], lo, hi)
+    popt = sol.popt
     law_cov = pcov[:k, :k]
-    out.update(problems=problems, relative_se_threshold=MAX_RELATIVE_SE,
+    out.update(problems=_problems(names, popt[:k], se[:k], lo, hi), relative_se_threshold=MAX_RELATIVE_SE,
                parameters_at_bound=[nm for nm, v, a, b in zip(names, popt, lo, hi) if _at_bound(v, a, b)],
                **gof, covariance_scale_factor=float(factor), covariance_scaling=COVARIANCE_SCALING,
                covariance=np.where(np.isfinite(law_cov), law_cov, np.nan).tolist(), extrapolated=[],
@@ -201,33 +234,57 @@ def _fit(model, names, d, y, p0, bounds, min_p_value: float, offsets: bool = Fal
         out[name] = float(val)
         out[f"{name}_se"] = float(s)
     if offsets:
-        out.update(_offsets(labels, sets, popt[k:], pcov[k:, k:], gof, model, names, d, y, p0, bounds))
+        out.update(_offsets(sol, pcov[k:, k:], gof, model, names, d, y, p0, bounds))
     out["status"] = "ok"
     return out
 
 
-def _offsets(labels, sets, q, cov, gof: dict, model, names, d, y, p0, bounds) -> dict:
-    """The floe sets' offsets with standard errors and the F-test of the common law against the
-    law with offsets (``floe_sets_differ``: p below 0.05 says the floe sets differ beyond their
-    errors by more than the I dependence explains)."""
+def _delta_chi2(model, k: int, d: pd.DataFrame, y: str, p0, bounds) -> float:
+    """chi2 of the common law minus chi2 of the law with floe-set offsets on the points ``d``."""
+    common, with_sets = (_solve(model, k, d, y, p0, bounds, o) for o in (False, True))
+    return float(np.sum(common.residuals**2) - np.sum(with_sets.residuals**2))
+
+
+def _offsets(sol: _Solution, cov, gof: dict, model, names, d, y, p0, bounds) -> dict:
+    """The floe sets' offsets with standard errors, and whether the sets differ
+    (``floe_sets_differ``): the chi-square difference of the common law and the law with offsets
+    on n_sets - 1 degrees of freedom, the points' errors taken as stated (bench/replicas: the se
+    of mu cover the scatter of replicas), ``differ`` when its p-value is below FLOE_SETS_DIFFER_P
+    and ``robust`` when that verdict holds with any one point left out (``p_value_leave_one_out``:
+    the smallest and largest p-value so); beside it the F-test, which
+    takes the errors' scale from the fit's own scatter instead."""
+    labels, sets = sol.labels, sol.sets
     n_sets = len(labels)
     if n_sets < 2:
         return {"floe_set_offsets": {str(lb): {"offset": 0.0, "se": 0.0, "n_points": int(len(d))} for lb in labels},
                 "floe_sets_differ": {"tested": False, "why": "one floe set"}}
     a = np.vstack([np.eye(n_sets - 1), -np.ones(n_sets - 1)])  # all offsets from the free ones
-    values, se = a @ q, np.sqrt(np.diag(a @ cov @ a.T))
+    values, se = a @ sol.popt[len(names):], np.sqrt(np.diag(a @ cov @ a.T))
     counts = np.bincount(sets, minlength=n_sets)
     table = {str(lb): {"offset": float(v), "se": float(s), "n_points": int(c)}
              for lb, v, s, c in zip(labels, values, se, counts)}
     common = _fit(model, names, d, y, p0, bounds, 1e-300)
     if "chi2" not in common or not gof["dof"] > 0:
         return {"floe_set_offsets": table, "floe_sets_differ": {"tested": False, "why": common["status"]}}
-    df1 = n_sets - 1
-    F = ((common["chi2"] - gof["chi2"]) / df1) / (gof["chi2"] / gof["dof"])
-    p = float(stats.f.sf(F, df1, gof["dof"]))
+    df1, k = n_sets - 1, len(names)
+    delta = common["chi2"] - gof["chi2"]
+    p = float(stats.chi2.sf(delta, df1))
+    F = (delta / df1) / (gof["chi2"] / gof["dof"])
+    leave_one_out = []
+    for i in range(len(d)):
+        rest = d.drop(index=d.index[i])
+        if floe_sets(rest).nunique() == n_sets and len(rest) > k + df1:
+            try:
+                leave_one_out.append(float(stats.chi2.sf(_delta_chi2(model, k, rest, y, p0, bounds), df1)))
+            except (RuntimeError, ValueError):
+                continue
+    lo_p, hi_p = (min(leave_one_out), max(leave_one_out)) if leave_one_out else (float("nan"), float("nan"))
+    differ = p < FLOE_SETS_DIFFER_P
     return {"floe_set_offsets": table,
-            "floe_sets_differ": {"tested": True, "F": float(F), "dof": [df1, gof["dof"]], "p_value": p,
-                                 "differ": bool(p < FLOE_SETS_DIFFER_P),
+            "floe_sets_differ": {"tested": True, "delta_chi2": float(delta), "dof": df1, "p_value": p,
+                                 "differ": bool(differ), "p_value_leave_one_out": [lo_p, hi_p],
+                                 "robust": bool(hi_p < FLOE_SETS_DIFFER_P if differ else lo_p >= FLOE_SETS_DIFFER_P),
+                                 "F": float(F), "F_dof": [df1, gof["dof"]], "F_p_value": float(stats.f.sf(F, df1, gof["dof"])),
                                  "reduced_chi2_common_law": common["reduced_chi2"],
                                  "chi2_p_value_common_law": common["chi2_p_value"]}}
 

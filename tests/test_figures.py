@@ -129,7 +129,7 @@ def test_mu_of_I_draws_every_row_in_its_state_and_floe_set(tmp_path):
     for c in steady.values():
         assert not any(matplotlib.colors.same_color(c, ref) for ref in ("tab:red", "tab:blue", figures.UNUSABLE_GREY))
     labels = _legend_labels(fig)
-    assert "wall-driven, steady, flowing (11)" in labels and "Lees-Edwards, steady, flowing (24)" in labels
+    assert "wall-driven, steady, flowing (11, fitted)" in labels and "Lees-Edwards, steady, flowing (24, fitted)" in labels
     assert "wall-driven, quasi-static (creep) (28)" in labels and "wall-driven, not steady (8)" in labels
     # The unusable row (mu = -0.46) lies below the axes: counted as not drawn, with its state.
     assert "not drawn: 1 of 72 rows (1 not usable): 1 outside the axes" in labels
@@ -209,7 +209,7 @@ def test_mu_of_I_unconstrained_fit_is_dashed_without_band_and_says_why(tmp_path)
     (status,) = [t for t in fig.axes[0].texts if t.get_gid() == "status"]
     assert "not constrained" in status.get_text()
     # Nothing drawn at all when the fit has no parameters.
-    fig = figures.mu_of_I(df, {"status": "not fitted: 0 usable points for 3 parameters", "n_points": 0},
+    fig = figures.mu_of_I(df, {"status": "not fitted: 0 selected points for 3 parameters", "n_points": 0},
                           tmp_path / "mu_I2.png", "B")
     assert not _artists(fig, "fit|") and not _artists(fig, "band|")
 
@@ -234,7 +234,7 @@ def test_rows_off_the_log_axis_are_counted_not_drawn(tmp_path):
     assert ("not drawn: 4 of 72 rows (3 steady, flowing, 1 not usable): 2 with I <= 0 (log axis), 1 with mu not "
             "finite, 1 outside the axes") in labels
     n_steady = int(((figures.point_state(df) == "steady") & (df.shear_mode == "wall")).sum())
-    assert f"wall-driven, steady, flowing ({n_steady - 3})" in labels
+    assert f"wall-driven, steady, flowing ({n_steady - 3}, fitted)" in labels
     # phi is finite in every row and the unusable row's phi inside the axes: only the two with I <= 0.
     fig = figures.phi_of_I(df, phi_fit, tmp_path / "phi_I.png", "A")
     assert "not drawn: 2 of 72 rows (2 steady, flowing): 2 with I <= 0 (log axis)" in _legend_labels(fig)
@@ -393,9 +393,16 @@ def test_mu_of_I_says_which_rows_the_law_took_its_offsets_and_the_other_mode(tmp
     assert "law fitted to the Lees-Edwards rows (fit.law_shear_mode: auto)" in text
     values = [o["offset"] for o in mu_fit["floe_set_offsets"].values()]
     test = mu_fit["floe_sets_differ"]
-    assert (f"floe-set offsets {min(values):+.3f} to {max(values):+.3f} "
-            f"({'differ' if test['differ'] else 'do not differ'} beyond the errors: F-test p = {test['p_value']:.2g})"
-            in text)
+    assert (f"floe-set offsets {min(values):+.3f} to {max(values):+.3f} (the sets "
+            f"{'differ' if test['differ'] else 'do not differ'} beyond their errors: chi2 difference p = "
+            f"{test['p_value']:.2g}, {'' if test['robust'] else 'not '}robust to leaving one point out)" in text)
+    # Each floe set's law: the average set's plus its offset, in the set's colour.
+    for (a, b), o in zip(FLOE_SETS, (mu_fit["floe_set_offsets"][f"alpha {a:g}, beta {b:g} m"] for a, b in FLOE_SETS)):
+        ((line,),) = _artists(fig, f"floe_set_law|{a:g}|{b:g}").values()
+        x, y = _xy(line)
+        assert_allclose(y, rheologies.mu_of_I(x, *(mu_fit[k] for k in fit.MU_PARAMETERS)) + o["offset"])
+    n_le = int(((figures.point_state(df) == "steady") & (df.shear_mode == "lees_edwards")).sum())
+    assert f"Lees-Edwards, steady, flowing ({n_le}, fitted)" in _legend_labels(fig)
     wall = mu_fit["other_modes"]["wall"]
     n_wall = int(((figures.point_state(df) == "steady") & (df.shear_mode == "wall")).sum())
     assert f"wall-driven, steady, flowing ({n_wall}, not in the fit (other shear mode))" in _legend_labels(fig)

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
-from scipy import optimize
+from scipy import optimize, stats
 
 from floerheo import fit, rheologies
 
@@ -156,7 +156,7 @@ def test_too_few_points_are_reported_not_fitted():
     df = _synthetic(np.random.default_rng(8)).iloc[:4]
     df.loc[df.index[0], "inertial_number"] = -1e-4  # a point with V_top < 0 has no I
     res = fit.fit_mu_of_I(df)
-    assert res["status"] == "not fitted: 3 usable points for 3 parameters"
+    assert res["status"] == "not fitted: 3 selected points for 3 parameters"
     assert res["selection"]["removed"]["I <= 0"] == 1
 
 
@@ -407,9 +407,9 @@ def test_mode_comparison_finds_a_shift_and_says_why_it_cannot_compare():
     df = _two_modes(np.random.default_rng(24))
     df.loc[df.shear_mode == "wall", "usable"] = False
     res = fit.fit_mu_of_I(df)
-    assert res["by_mode"]["wall"]["status"].startswith("not fitted: 0 usable points")
+    assert res["by_mode"]["wall"]["status"].startswith("not fitted: 0 selected points")
     assert res["mode_comparison"] == {"compared": False,
-                                      "why": "no fit of each mode (wall: not fitted: 0 usable points for 3 parameters)"}
+                                      "why": "no fit of each mode (wall: not fitted: 0 selected points for 3 parameters)"}
     assert res["pooled"]["shear_modes"] == {"lees_edwards": 30}
     assert fit.compare_modes({"wall": res["by_mode"]["lees_edwards"]})["why"] == "one shear mode only"
 
@@ -439,20 +439,24 @@ def test_floe_set_offsets_are_recovered_and_the_f_test_says_when_sets_differ():
     for o, t in zip(offsets.values(), true):
         assert o["n_points"] == 15 and 0 < o["se"] < 0.004 and abs(o["offset"] - t) < 4 * o["se"]
     test = res["floe_sets_differ"]
-    assert test["tested"] and test["differ"] and test["p_value"] < 1e-10 and test["dof"] == [3, 54]
-    common = fit.fit_mu_of_I(df)  # one common law to every set: a poor fit, as the F-test says
+    assert test["tested"] and test["differ"] and test["robust"] and test["p_value"] < 1e-10 and test["dof"] == 3
+    assert test["F_dof"] == [3, 54] and test["F_p_value"] < 1e-10 and max(test["p_value_leave_one_out"]) < 1e-10
+    common = fit.fit_mu_of_I(df)  # one common law to every set: a poor fit, as the test says
     assert common["status"].startswith("poor fit") and "floe_set_offsets" not in common
     assert test["reduced_chi2_common_law"] == pytest.approx(common["reduced_chi2"])
+    assert test["delta_chi2"] == pytest.approx(common["chi2"] - res["chi2"])
+    assert test["p_value"] == pytest.approx(stats.chi2.sf(test["delta_chi2"], 3))
     # Sets on one law: offsets within their errors, the F-test finds no difference.
     same = fit.fit_mu_of_I(_floe_sets(np.random.default_rng(32), [0.0] * 4), floe_set_offsets=True)
     assert same["status"] == "ok" and not same["floe_sets_differ"]["differ"]
+    assert same["floe_sets_differ"]["robust"] == (min(same["floe_sets_differ"]["p_value_leave_one_out"]) >= 0.05)
     assert all(abs(o["offset"]) < 3 * o["se"] for o in same["floe_set_offsets"].values())
     # One floe set: nothing to offset.
     one = fit.fit_mu_of_I(df[(df.beta == 20.0) & (df.alpha == 1.2)], floe_set_offsets=True)
     assert one["floe_sets_differ"] == {"tested": False, "why": "one floe set"} and one["dof"] == 12
     # Too few points for the law and the offsets.
     few = fit.fit_mu_of_I(df.groupby(["alpha", "beta"]).head(1), floe_set_offsets=True)
-    assert few["status"] == "not fitted: 4 usable points for 3 parameters and 3 floe-set offsets"
+    assert few["status"] == "not fitted: 4 selected points for 3 parameters and 3 floe-set offsets"
 
 
 def test_law_shear_mode_picks_the_rows_and_the_other_mode_is_compared_row_by_row():
@@ -491,5 +495,5 @@ def test_rows_outside_the_law_range_are_marked_extrapolated():
     lo = res["I_range_used"][0]
     assert [r["inside_I_range"] for r in rows] == [r["I"] >= lo for r in rows]
     assert 0 < res["other_modes"]["wall"]["n_inside_I_range"] < 30
-    nolaw = fit.compare_rows({"status": "not fitted: 0 usable points for 3 parameters"}, df[~le])
-    assert nolaw == {"n_points": 30, "compared": False, "why": "no law (not fitted: 0 usable points for 3 parameters)"}
+    nolaw = fit.compare_rows({"status": "not fitted: 0 selected points for 3 parameters"}, df[~le])
+    assert nolaw == {"n_points": 30, "compared": False, "why": "no law (not fitted: 0 selected points for 3 parameters)"}

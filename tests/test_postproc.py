@@ -111,7 +111,7 @@ def test_sweep_draws_both_modes_and_counts_the_rows_it_leaves_off(sweep):
 def test_a_fit_that_is_not_constrained_is_dashed_and_one_not_fitted_is_not_drawn(sweep):
     df, fits = sweep
     few = {v: {"mu": dict(f["mu"], status="not constrained: I_0"), "phi": f["phi"]} for v, f in fits.items()}
-    few["A"]["mu"] = {"status": "not fitted: 1 usable points for 3 parameters", "n_points": 1,
+    few["A"]["mu"] = {"status": "not fitted: 1 selected points for 3 parameters", "n_points": 1,
                       "parameters": postproc.MU_PARAMETERS}
     fig = postproc.sweep_figure(df, few)
     assert not _by_gid(fig, "fit A mu")

@@ -1,0 +1,137 @@
+"""README.md, the fits and the published figure set of bench/paper_scale from the run groups
+finished so far (results/*/.../run.json with their reduced tables; run.py makes them).
+
+The fits and figures are the workflow's own (floerheo.fit with the config's fit section,
+floerheo.figures), on the rows of the finished groups only: the README says which groups are in
+and which are still to run, with the plan's cost of those.
+
+    .venv/bin/python bench/paper_scale/report.py
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import pandas as pd  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+sys.path.insert(0, str(HERE))
+
+from common import write_markdown  # noqa: E402
+from run import CONFIG, RECORD, RESULTS, done, group_path, planned  # noqa: E402
+
+from floerheo import config, figures, fit  # noqa: E402
+
+FIGURES = HERE / "figures"
+FIGURE_SET = ("mu_I", "phi_I", "tau_vs_gamma_dot", "velocity_profiles", "gamma_dot_vs_fsd")
+
+
+def load() -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Run records, rows and profiles of every finished group."""
+    records = [json.loads(p.read_text()) for p in sorted(RESULTS.glob(f"**/{RECORD}"))]
+    folders = [p.parent for p in sorted(RESULTS.glob(f"**/{RECORD}"))]
+    rows = pd.concat([pd.read_csv(f / "steps.csv") for f in folders], ignore_index=True) if folders else pd.DataFrame()
+    profiles = (pd.concat([pd.read_csv(f / "profiles.csv") for f in folders], ignore_index=True)
+                if folders else pd.DataFrame())
+    return pd.DataFrame(records), rows, profiles
+
+
+def fits(cfg: dict, rows: pd.DataFrame) -> dict:
+    f = cfg["fit"]
+    out = {}
+    for v in sorted(rows.version.unique()):
+        d = rows[rows.version == v]
+        options = (f["include_unsteady"], f["include_quasi_static"], f["min_p_value"], f["law_shear_mode"])
+        out[v] = {"mu": fit.fit_mu_of_I(d, *options, floe_set_offsets=f["floe_set_offsets"]),
+                  "phi": fit.fit_phi_of_I(d, *options)}
+        for name, res in out[v].items():
+            (HERE / "fits").mkdir(exist_ok=True)
+            (HERE / "fits" / f"{name}_I_fit_version_{v}.json").write_text(json.dumps(res, indent=2) + "\n")
+    return out
+
+
+def draw(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict) -> None:
+    FIGURES.mkdir(exist_ok=True)
+    for v, res in fitted.items():
+        d, p = rows[rows.version == v], profiles[profiles.version == v]
+        figures.mu_of_I(d, res["mu"], FIGURES / f"mu_I_version_{v}.png", v)
+        figures.phi_of_I(d, res["phi"], FIGURES / f"phi_I_version_{v}.png", v)
+        figures.tau_vs_gamma_dot(d, FIGURES / f"tau_vs_gamma_dot_version_{v}.png", v)
+        figures.velocity_profiles(p, FIGURES / f"velocity_profiles_version_{v}.png", v)
+        figures.gamma_dot_vs_fsd(d, FIGURES / f"gamma_dot_vs_fsd_version_{v}.png", v)
+
+
+def group_table(records: pd.DataFrame, rows: pd.DataFrame) -> list[str]:
+    out = ["| alpha | beta [m] | p [Pa] | version | floes | theta steps | steady, flowing, usable | quasi-static | "
+           "not usable | shear CPU s | planned core-h | measured / planned |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for _, r in records.sort_values(["alpha", "beta_m", "pressure_Pa", "version"]).iterrows():
+        d = rows[(rows.alpha == r.alpha) & (rows.beta == r.beta_m) & (rows.pressure_target_Pa == r.pressure_Pa)
+                 & (rows.version == r.version)]
+        flowing = int((d.usable & d.steady & ~d.quasi_static).sum())
+        out.append(f"| {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | {r.version} | {r.n_floes} | {len(d)} | "
+                   f"{flowing} | {int(d.quasi_static.sum())} | {int((~d.usable).sum())} | {r.shear_cpu_s:.0f} | "
+                   f"{r.planned_core_hours:.3f} | {r.measured_over_planned:.2f} |")
+    return out
+
+
+def fit_lines(fitted: dict) -> list[str]:
+    out = []
+    for v, res in fitted.items():
+        mu = res["mu"]
+        law = ", ".join(f"{k} = {mu[k]:.3g} +- {mu[k + '_se']:.2g}" for k in fit.MU_PARAMETERS if k in mu)
+        out.append(f"- version {v}, mu(I): **{mu['status']}** ({mu['n_points']} points"
+                   + (f", I = {mu['I_range_used'][0]:.3g}-{mu['I_range_used'][1]:.3g}; {law}" if law else "") + ")")
+        for form in ("linear", "tanh"):
+            out.append(f"- version {v}, phi(I) {form}: {res['phi'][form]['status']}")
+    return out
+
+
+def main() -> None:
+    cfg = config.load(CONFIG)
+    records, rows, profiles = load()
+    todo = [g for g in planned(cfg) if not done(g)]
+    lines = ["# The published experiment at its own size (S_tot = 1500^2 m^2)", "",
+             "Made by `make bench-paper-scale` (`.venv/bin/python bench/paper_scale/run.py`, resumable, then "
+             "`.venv/bin/python bench/paper_scale/report.py`) on the project's 2-core machine, one LAMMPS job "
+             "(one rank) at a time, the machine shared with other jobs: CPU s are LAMMPS's loop times times the CPU "
+             "use it printed.", "",
+             "**Set-up.** `bench/paper_scale/config.yaml`: `config/herman2022.yaml` unchanged (S_tot = 1500^2 m^2, "
+             "d_min = 2 m, d_max from the taper with the published box fraction 0.6, 0.85 -> 0.90 with the "
+             "published preparation, theta 0 -> 24 deg by 1.5 deg) at the `standard` fidelity level (its measured "
+             "error against the reference: bench/accuracy/README.md), wall cell, versions A and B. Every group "
+             "runs through the workflow itself (Snakemake, profiles/local) with the group's reduced tables as "
+             "targets; the fits and figures are the workflow's (`fit.law_shear_mode: auto` fits the wall rows "
+             "here, the only mode; `fit.floe_set_offsets`).", ""]
+    if len(records):
+        prepare_cpu = records.groupby(["alpha", "beta_m"]).prepare_cpu_s.first().sum()
+        lines += [f"**Finished**: {len(records)} of {len(records) + len(todo)} run groups; CPU spent: "
+                  f"{records.shear_cpu_s.sum() / 3600:.2f} h shear, {prepare_cpu / 3600:.2f} h preparation "
+                  f"({records[['alpha', 'beta_m']].drop_duplicates().shape[0]} floe sets).", ""]
+        lines += group_table(records, rows) + [""]
+        ratio = records.measured_over_planned
+        lines += [f"The plan (`floerheo plan`) against the measured shear CPU time: {ratio.min():.2f}-"
+                  f"{ratio.max():.2f} x (median {ratio.median():.2f}) on {len(records)} groups of "
+                  f"{records.n_floes.min()}-{records.n_floes.max()} floes.", ""]
+        fitted = fits(cfg, rows)
+        draw(rows, profiles, fitted)
+        lines += ["## Fits (the finished groups' rows)", ""] + fit_lines(fitted) + [""]
+        lines += ["## Figures", ""]
+        for v in fitted:
+            lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET] + [""]
+    if todo:
+        lines += ["## Still to run", "",
+                  f"{len(todo)} run groups, {sum(g.core_hours for g in todo):.2f} core-hours planned: "
+                  + ", ".join(f"{group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)} ({g.core_hours:.2f})"
+                              for g in todo) + ".", ""]
+    write_markdown(HERE, lines)
+
+
+if __name__ == "__main__":
+    main()
