@@ -458,11 +458,12 @@ def profile_curves(profiles: pd.DataFrame) -> dict:
     return {key: d.sort_values("bin_index") for key, d in p.groupby(PROFILE_GROUP)}
 
 
-def velocity_profiles(profiles: pd.DataFrame, path, version: str):
+def velocity_profiles(profiles: pd.DataFrame, path, version: str, rheology: pd.DataFrame | None = None):
     """Mean u1(x2) per beta (columns), one row of panels per shear mode, and, where measured
     (wall mode), var(u2)/var(u1): one curve per run group and step, colour by the step
     (theta for the wall mode, the target I for Lees-Edwards, whose imposed rate differs
-    between floe sets), line style by (alpha, pressure)."""
+    between floe sets; the target's value from ``rheology``, the steps table, when given), line
+    style by (alpha, pressure)."""
     curves = profile_curves(profiles)
     betas = sorted(profiles.beta.unique())
     modes = sorted(profiles.shear_mode.unique(), key=lambda m: m != "wall")
@@ -484,7 +485,10 @@ def velocity_profiles(profiles: pd.DataFrame, path, version: str):
         if (mode, "var") in rows and d.var_u1_m2_s2.notna().any():
             with np.errstate(divide="ignore", invalid="ignore"):
                 axes[rows.index((mode, "var")), j].plot(d.var_u2_m2_s2 / d.var_u1_m2_s2, d.x2_over_H, **kw)
-    label = {"wall": lambda n: rf"$\theta$ = {theta[n]:g}$^\circ$", "lees_edwards": lambda n: f"target I no. {n + 1}"}
+    targets = ({} if rheology is None or "inertial_number_target" not in rheology else
+               rheology[rheology.shear_mode == "lees_edwards"].groupby("theta_index").inertial_number_target.first())
+    label = {"wall": lambda n: rf"$\theta$ = {theta[n]:g}$^\circ$",
+             "lees_edwards": lambda n: f"target I = {targets[n]:g}" if n in targets else f"target I no. {n + 1}"}
     for i, (mode, what) in enumerate(rows):
         for j, beta in enumerate(betas):
             ax = axes[i, j]

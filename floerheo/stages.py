@@ -73,7 +73,7 @@ def plot(tables: results.VersionResults, out: dict):
     figures.mu_of_I(d, tables.mu_fit, out["mu_I"], version)
     figures.phi_of_I(d, tables.phi_fit, out["phi_I"], version)
     figures.tau_vs_gamma_dot(d, out["tau"], version)
-    figures.velocity_profiles(tables.profiles, out["profiles"], version)
+    figures.velocity_profiles(tables.profiles, out["profiles"], version, d)
     figures.gamma_dot_vs_fsd(d, out["fsd"], version)
 
 

@@ -374,6 +374,12 @@ def test_velocity_profiles_one_curve_per_run_and_step_in_bin_order(tmp_path):
     styles = {gid.split("|")[2]: lines[0].get_linestyle() for gid, lines in curves.items()
               if gid.startswith("profile|wall|") and "|20|" in gid}
     assert len(set(styles.values())) == 2
+    # With the steps table, each Lees-Edwards step is labelled by its target I.
+    targets = pd.DataFrame({"shear_mode": "lees_edwards", "theta_index": [0, 1, 2],
+                            "inertial_number_target": [0.05, 0.4, 2.0]})
+    fig = figures.velocity_profiles(prof, tmp_path / "profiles.png", "A", targets)
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    assert {"target I = 0.05", "target I = 0.4", "target I = 2"} <= set(labels)
 
 
 def test_gamma_dot_vs_fsd_of_a_lees_edwards_table_colours_by_target_I(tmp_path):

@@ -63,7 +63,7 @@ def draw(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict) -> None:
         figures.mu_of_I(d, res["mu"], FIGURES / f"mu_I_version_{v}.png", v)
         figures.phi_of_I(d, res["phi"], FIGURES / f"phi_I_version_{v}.png", v)
         figures.tau_vs_gamma_dot(d, FIGURES / f"tau_vs_gamma_dot_version_{v}.png", v)
-        figures.velocity_profiles(p, FIGURES / f"velocity_profiles_version_{v}.png", v)
+        figures.velocity_profiles(p, FIGURES / f"velocity_profiles_version_{v}.png", v, d)
         figures.gamma_dot_vs_fsd(d, FIGURES / f"gamma_dot_vs_fsd_version_{v}.png", v)
 
 
