@@ -9,7 +9,7 @@ PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
 
-.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes bench-preparation bench-paper-scale crosscheck
+.PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes bench-preparation bench-paper-scale bench-plan crosscheck
 
 all: demo
 
@@ -72,6 +72,10 @@ bench: bench-throughput bench-skip bench-stability bench-accuracy bench-shear-mo
 bench-paper-scale: setup
 	$(BIN)/python bench/paper_scale/run.py
 	$(BIN)/python bench/paper_scale/report.py
+
+# floerheo plan against the LAMMPS loops of finished runs: the demo's (make demo first) and bench/paper_scale's.
+bench-plan: setup
+	$(BIN)/python bench/plan/validate.py
 
 bench-accuracy: setup
 	$(BIN)/python bench/accuracy/run.py --replicas 2 --jobs $(CORES)

@@ -5,12 +5,12 @@ per floe and time step; groups whose shear job outlasts the SLURM profile's time
 are flagged: they reach the limit, and finish from their checkpoint when submitted again
 (floerheo/checkpoint.py).
 
-The cost per floe-step is a planning figure, not a prediction validated per group: the
-shear cell's measured core-time per floe-step (bench/throughput, one core, `neighbor
-multi`) falls from 93 ns at 536 floes to 65 ns at 31 601, interpolated here in log(floes);
-other runs of the same benchmark measured up to 180 ns (the law, the contact density,
-frames and a loaded machine move it), so a planned core-hour figure is good to about a
-factor of 2.
+The cost per floe-step: the wall cell's measured core-time per floe-step (bench/throughput,
+one core, `neighbor multi`) falls from 93 ns at 536 floes to 65 ns at 31 601 with
+`pair_style granular`, interpolated here in log(floes), 1.9x less with the default `floe2d`;
+the Lees-Edwards cell costs LEES_EDWARDS_COST_FACTOR times that. bench/plan/README.md compares
+the plan with the LAMMPS loops of finished runs, group by group (the demo's and the published
+size's).
 """
 
 from __future__ import annotations
@@ -30,14 +30,21 @@ from . import config, preflight
 # 536 and 1 864 floes (bench/throughput/README.md, engines.json).
 NS_PER_FLOE_STEP_GRANULAR = ((536, 93.3), (9049, 82.4), (31601, 65.4))
 FLOE2D_SPEEDUP = 1.9
+# The Lees-Edwards cell's core-time per floe-step against the wall cell's: 2.13-2.56x, median
+# 2.2, on the demo's 8 Lees-Edwards runs (210-536 floes, target I 0.05-2; bench/plan/README.md).
+# Its neighbour lists are rebuilt ~10x as often (the mean shear flow carries the floes past the
+# skin; fix deform changes the box every step): half its time goes to Neigh.
+LEES_EDWARDS_COST_FACTOR = 2.2
 
 
-def ns_per_floe_step(n_floes: int, contact_pair: str) -> float:
-    """Planned core-time per floe and time step [ns]: linear in log(floes) between the
-    measured packs, their end values beyond them."""
+def ns_per_floe_step(n_floes: int, contact_pair: str, shear_mode: str = "wall") -> float:
+    """Planned core-time per floe and time step [ns]: the wall cell's, linear in log(floes)
+    between the measured packs and their end values beyond them, times
+    LEES_EDWARDS_COST_FACTOR for the Lees-Edwards cell."""
     n, ns = zip(*NS_PER_FLOE_STEP_GRANULAR)
     granular = float(np.interp(np.log(n_floes), np.log(n), ns))
-    return granular / FLOE2D_SPEEDUP if contact_pair == "floe2d" else granular
+    wall = granular / FLOE2D_SPEEDUP if contact_pair == "floe2d" else granular
+    return wall * (LEES_EDWARDS_COST_FACTOR if shear_mode == "lees_edwards" else 1.0)
 DEFAULT_PROFILE = Path(__file__).resolve().parent.parent / "profiles" / "slurm"
 
 
@@ -88,7 +95,7 @@ def plan(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> list[GroupP
         est = preflight.assess(mcfg)
         limit = time_limit_minutes(profile, f"shear_{mode}") if profile else None
         for run in est.runs:
-            ns = ns_per_floe_step(run.floe_set.n_floes, mcfg["numerics"]["contact_pair"])
+            ns = ns_per_floe_step(run.floe_set.n_floes, mcfg["numerics"]["contact_pair"], mode)
             core_h = run.shear_steps * run.floe_set.n_floes * ns * 1e-9 / 3600.0
             wall_h = core_h / ranks
             for version in dict.fromkeys(cfg["sweep"]["version"]):
@@ -124,7 +131,8 @@ def report(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> str:
     ranks = cfg["run"]["mpi_tasks"]
     lines = [f"plan of results/{cfg['name']}/: {len(groups)} shear runs at {ranks} MPI rank(s); cost "
              f"{NS_PER_FLOE_STEP_GRANULAR[-1][1]:g}-{NS_PER_FLOE_STEP_GRANULAR[0][1]:g} ns per floe-step "
-             f"(granular; floe2d {FLOE2D_SPEEDUP:g}x faster; bench/throughput: good to about a factor of 2)",
+             f"(granular; floe2d {FLOE2D_SPEEDUP:g}x faster; the Lees-Edwards cell {LEES_EDWARDS_COST_FACTOR:g}x the "
+             "wall cell's; measured against runs in bench/plan)",
              f"{'mode':<13}{'alpha':>6}{'beta_m':>8}{'p_Pa':>9}{'ver':>4}{'floes':>8}{'steps':>10}"
              f"{'core_h':>10}{'wall_h':>9}{'disk_MB':>10}  note"]
     for mode in config.shear_modes(cfg):

@@ -9,6 +9,8 @@ from numpy.testing import assert_allclose
 
 from floerheo import cli, config, plan, preflight
 
+from .conftest import REPO
+
 
 TEST_CONFIG = Path(__file__).resolve().parent.parent / ".test" / "config.yaml"
 
@@ -82,3 +84,13 @@ def test_cost_per_floe_step_between_and_beyond_the_measured_packs():
     n = 3000
     assert_allclose(plan.ns_per_floe_step(n, "granular"),
                     93.3 + (82.4 - 93.3) * math.log(n / 536) / math.log(9049 / 536), rtol=1e-12)
+
+
+def test_the_lees_edwards_cell_costs_its_measured_factor_more_per_floe_step():
+    assert_allclose(plan.ns_per_floe_step(536, "floe2d", "lees_edwards"),
+                    plan.LEES_EDWARDS_COST_FACTOR * plan.ns_per_floe_step(536, "floe2d"), rtol=1e-12)
+    assert plan.ns_per_floe_step(536, "floe2d", "wall") == plan.ns_per_floe_step(536, "floe2d")
+    cfg = config.validate(yaml.safe_load((REPO / "config" / "config.yaml").read_text()))
+    for g in plan.plan(cfg, profile=None):
+        ns = g.core_hours * 3600 / (g.shear_steps * g.n_floes) * 1e9
+        assert_allclose(ns, plan.ns_per_floe_step(g.n_floes, "floe2d", g.mode), rtol=1e-12)
