@@ -71,6 +71,7 @@ bench: bench-throughput bench-skip bench-stability bench-accuracy bench-shear-mo
 # The published experiment at its own size, resumable (bench/paper_scale/README.md).
 bench-paper-scale: setup
 	$(BIN)/python bench/paper_scale/run.py
+	$(BIN)/python bench/paper_scale/reference.py
 	$(BIN)/python bench/paper_scale/report.py
 
 # floerheo plan against the LAMMPS loops of finished runs: the demo's (make demo first) and bench/paper_scale's.

@@ -17,6 +17,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -93,6 +94,58 @@ def fit_lines(fitted: dict) -> list[str]:
     return out
 
 
+def reference_rows() -> pd.DataFrame:
+    """Rows of the faithful-reference groups (reference.py), with their level and seed."""
+    from reference import RESULTS as REF
+    parts = []
+    for rec in sorted(REF.glob(f"**/{RECORD}")):
+        r = json.loads(rec.read_text())
+        parts.append(pd.read_csv(rec.parent / "steps.csv").assign(level=r["fidelity"], seed=r["fsd_seed"],
+                                                                     shear_cpu_s=r["shear_cpu_s"]))
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+
+
+REFERENCE_QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "phi": "phi_se", "gamma_dot_layer_per_s": "gamma_dot_layer_se"}
+
+
+def reference_lines(ref: pd.DataFrame) -> list[str]:
+    """Each level's error against `paper` on the same floe sets (seeds), theta step by theta step."""
+    from reference import LEVELS, SEEDS, SETS, todo
+    out = ["## Faithful reference: each level against `paper` (k_n = E h)", "",
+           "Made by `.venv/bin/python bench/paper_scale/reference.py` (resumable): the two smallest published "
+           f"floe sets (alpha, beta) = {', '.join(f'({a:g}, {b:g} m)' for a, b in SETS)} at the published size, "
+           "version A, p = 6 kPa, theta 0-24 deg, at the levels "
+           + ", ".join(f"`{lv}`" for lv in LEVELS) + f" on the floe sets of fsd.seed {', '.join(map(str, SEEDS))} "
+           "(replicas: independent floe samples, so their floe counts differ). Each level's pack is prepared "
+           "at its own stiffness from the same floes. Rows are compared whatever their flags (these sets are "
+           "2.6-2.7 floes of d_a across the layer, below the 3 a usable row needs; the configs take 2.5).", ""]
+    left = todo()
+    if left:
+        out += [f"Still to run: {len(left)} groups, {sum(t[0].core_hours for t in left):.2f} core-hours planned ("
+                + ", ".join(f"{lv} seed {sd} alpha {g.alpha:g}" for g, lv, sd, _, _ in left) + ").", ""]
+    if ref.empty or "paper" not in set(ref.level):
+        return out + ["No `paper` group has finished yet: no error is measured.", ""]
+    key = ["alpha", "beta", "seed", "theta_index"]
+    paper = ref[ref.level == "paper"].set_index(key)
+    out += ["| level | alpha | seed | floes | theta steps compared | mean abs(d mu)/mu_paper [%] | noise [%] | "
+            "mean abs(d p_c)/p_c | mean abs(d phi) | CPU s / run | vs paper |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for (level, alpha, seed), d in ref[ref.level != "paper"].groupby(["level", "alpha", "seed"]):
+        d = d.set_index(key)
+        common = d.index.intersection(paper.index)
+        if not len(common):
+            continue
+        a, b = d.loc[common], paper.loc[common]
+        dmu = (a.mu - b.mu).abs() / b.mu.abs()
+        noise = np.hypot(a.mu_se, b.mu_se) / b.mu.abs()
+        cpu_p = paper.loc[common].shear_cpu_s.iloc[0]
+        out.append(f"| {level} | {alpha:g} | {seed} | {int(a.n_floes.iloc[0])} | {len(common)} | "
+                   f"{100 * dmu.mean():.1f} | {100 * noise.mean():.1f} | "
+                   f"{((a.p_c_Pa - b.p_c_Pa).abs() / b.p_c_Pa).mean():.3f} | {(a.phi - b.phi).abs().mean():.4f} | "
+                   f"{a.shear_cpu_s.iloc[0]:.0f} | {cpu_p / a.shear_cpu_s.iloc[0]:.0f}x cheaper |")
+    return out + [""]
+
+
 def main() -> None:
     cfg = config.load(CONFIG)
     records, rows, profiles = load()
@@ -125,6 +178,7 @@ def main() -> None:
         lines += ["## Figures", ""]
         for v in fitted:
             lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET] + [""]
+    lines += reference_lines(reference_rows())
     if todo:
         lines += ["## Still to run", "",
                   f"{len(todo)} run groups, {sum(g.core_hours for g in todo):.2f} core-hours planned: "

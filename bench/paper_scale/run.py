@@ -60,34 +60,43 @@ def done(g: plan.GroupPlan) -> bool:
     return (RESULTS / group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version) / RECORD).exists()
 
 
-def run_group(cfg: dict, g: plan.GroupPlan, cores: int) -> dict:
-    """Run one group through the workflow and copy its tables and cost to results/."""
-    path = group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)
-    results = WORK / "results" / cfg["name"]
-    # Targets relative to the workflow's working directory (--directory WORK).
-    targets = [str((results / "reduced" / f"mode~{MODE}" / path / name).relative_to(WORK))
+def workflow(config_path: Path, cfg: dict, path: str, cores: int, work: Path = WORK) -> float:
+    """Run the workflow (Snakemake, profiles/local, in ``work``) up to run group ``path``'s reduced
+    tables; return its wall time [s]."""
+    results = work / "results" / cfg["name"]
+    # Targets relative to the workflow's working directory (--directory work).
+    targets = [str((results / "reduced" / f"mode~{MODE}" / path / name).relative_to(work))
                for name in ("steps.csv", "profiles.csv")]
     # The targets first: --resources takes every word after it.
     cmd = [str(Path(sys.executable).with_name("snakemake")), *targets, "-s", str(REPO / "Snakefile"),
-           "--directory", str(WORK), "--profile", str(REPO / "profiles" / "local"), "--configfile", str(CONFIG),
-           "--cores", str(cores), "--resources", f"tasks={cores}"]
+           "--directory", str(work), "--profile", str(REPO / "profiles" / "local"), "--configfile",
+           str(config_path), "--cores", str(cores), "--resources", f"tasks={cores}"]
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True)
-    wall_s = time.perf_counter() - t0
     if proc.returncode != 0:
-        raise SystemExit(f"{path}: the workflow failed (exit {proc.returncode}):\n{proc.stderr[-4000:]}")
+        raise SystemExit(f"{cfg['name']} {path}: the workflow failed (exit {proc.returncode}):\n{proc.stderr[-4000:]}")
+    return time.perf_counter() - t0
+
+
+def run_group(cfg: dict, g: plan.GroupPlan, cores: int, config_path: Path = CONFIG, dest_root: Path = RESULTS,
+              work: Path = WORK) -> dict:
+    """Run one group through the workflow in ``work`` and copy its tables and cost to ``dest_root``."""
+    path = group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)
+    results = work / "results" / cfg["name"]
+    wall_s = workflow(config_path, cfg, path, cores, work)
     floe_set = f"alpha~{g.alpha:g}/beta~{g.beta_m:g}"
     shear_log = (results / "shear" / f"mode~{MODE}" / path / "log.lammps").read_text()
     prepare_log = (results / "prepared" / floe_set / "log.lammps").read_text()
     shear_cpu = sum(t for t, _ in loop_cpu_seconds(shear_log))
     steps = sum(n for _, n in loop_cpu_seconds(shear_log))
-    dest = RESULTS / path
+    dest = dest_root / path
     dest.mkdir(parents=True, exist_ok=True)
     for name in ("steps.csv", "profiles.csv"):
         shutil.copyfile(results / "reduced" / f"mode~{MODE}" / path / name, dest / name)
     shutil.copyfile(results / "shear" / f"mode~{MODE}" / path / "cell.json", dest / "cell.json")
-    record = {"mode": MODE, "alpha": g.alpha, "beta_m": g.beta_m, "pressure_Pa": g.pressure_Pa, "version": g.version,
+    record = {"config": cfg["name"], "fidelity": cfg["fidelity"], "fsd_seed": cfg["fsd"]["seed"],
+              "mode": MODE, "alpha": g.alpha, "beta_m": g.beta_m, "pressure_Pa": g.pressure_Pa, "version": g.version,
               "n_floes": g.n_floes, "shear_steps": steps, "shear_steps_planned": g.shear_steps,
               "shear_cpu_s": shear_cpu, "prepare_cpu_s": sum(t for t, _ in loop_cpu_seconds(prepare_log)),
               "planned_core_hours": g.core_hours, "workflow_wall_s": wall_s, "cores": cores,
