@@ -32,8 +32,11 @@ NS_PER_FLOE_STEP_GRANULAR = ((536, 93.3), (9049, 82.4), (31601, 65.4))
 FLOE2D_SPEEDUP = 1.9
 # The Lees-Edwards cell's core-time per floe-step against the wall cell's: 2.13-2.56x, median
 # 2.2, on the demo's 8 Lees-Edwards runs (210-536 floes, target I 0.05-2; bench/plan/README.md).
-# Its neighbour lists are rebuilt ~10x as often (the mean shear flow carries the floes past the
-# skin; fix deform changes the box every step): half its time goes to Neigh.
+# Per floe-step on the demo's widest set (536 floes): Pair 23 ns as in the wall cell (25), but
+# Neigh 29 ns against 2 (its lists are rebuilt every ~10 steps against ~160: the mean shear flow
+# carries the floes past the skin) and Modify 42 against 15 (fix deform and the height loop's
+# variables, evaluated every step). A skin of 1 and 2 d_min (numerics.skin_d_min) cut its CPU
+# time by 12 % and 16 % on that set.
 LEES_EDWARDS_COST_FACTOR = 2.2
 
 
