@@ -13,11 +13,11 @@ from __future__ import annotations
 import copy
 
 LEVELS = {
-    # The demo's: ~90x cheaper than paper per run; mean |d mu|/mu 3.9 % +- 3.4 % against the
-    # reference (4.3 % where the cell flows), not resolved from the noise (bench/accuracy).
+    # The demo's: ~95x cheaper than paper per run; mean |d mu|/mu 5.1 % +- 2.7 % against the
+    # reference (5.6 % where the cell flows), not resolved from the noise (bench/accuracy).
     "quick": {"numerics": {"stiffness_number": 800.0, "dt_safety": 0.02},
               "shear": {"spinup_s": 100.0, "window_s": 300.0}},
-    # ~32x cheaper than paper per run; mean |d mu|/mu 4.0 % +- 2.8 % (6 % where the cell flows),
+    # ~35x cheaper than paper per run; mean |d mu|/mu 5.6 % +- 3.4 % (2.8 % where the cell flows),
     # not resolved from the noise either: at two replicas it measures no better than quick.
     "standard": {"numerics": {"stiffness_number": 2500.0, "dt_safety": 0.02},
                  "shear": {"spinup_s": 100.0, "window_s": 600.0}},

@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -271,6 +272,10 @@ def plot_pareto(per, per0, front, n_theta):
     fr = per.iloc[front].sort_values("cpu_s")
     ax.plot(fr.cpu_s, 100 * fr.mu_rel_error, "r-", lw=0.8, label="Pareto front")
     ax.set_xscale("log")
+    # Plain-number ticks at 1-2-5 (the default labels every minor tick in scientific notation).
+    ax.xaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel(f"CPU time per run ({n_theta} theta steps) [s]")
     ax.set_ylabel(r"mean $|\Delta\mu| / \mu_{ref}$ [%]  (bars: noise, 1 s.e.)")
     ax.set_title(r"accuracy against cost; $\alpha$ = 1.8, $\beta$ = 20 m, p = 6 kPa, version A")
