@@ -66,7 +66,7 @@ def pooled(d: pd.DataFrame) -> dict:
     ``shear_mode`` and ``version``; a table without them counts as one unnamed mode)."""
     if "shear_mode" not in d or "version" not in d:
         return {"shear_modes": {}, "drag_models": {}}
-    models = pd.Series([drag_model(v, m) for v, m in zip(d.version, d.shear_mode)], dtype=object)
+    models = pd.Series([drag_model(v, m) for v, m in zip(d.version, d.shear_mode)])
     return {"shear_modes": {str(k): int(n) for k, n in d.shear_mode.value_counts().sort_index().items()},
             "drag_models": {str(k): int(n) for k, n in models.value_counts().sort_index().items()}}
 
@@ -148,17 +148,17 @@ def floe_sets(d: pd.DataFrame) -> pd.Series:
     """The floe set (alpha, beta) of each row as a label, e.g. 'alpha 1.2, beta 20 m' (one unnamed
     set for a table without the columns)."""
     if "alpha" not in d or "beta" not in d:
-        return pd.Series("all rows", index=d.index, dtype=object)
-    return pd.Series([f"alpha {a:g}, beta {b:g} m" for a, b in zip(d.alpha, d.beta)], index=d.index, dtype=object)
+        return pd.Series("all rows", index=d.index)
+    return pd.Series([f"alpha {a:g}, beta {b:g} m" for a, b in zip(d.alpha, d.beta)], index=d.index)
 
 
-def _with_offsets(model, k: int, sets: np.ndarray, n_sets: int):
+def _with_offsets(model, k: int, sets: np.ndarray):
     """``model`` plus a constant per floe set: f(i, *law, o_1..o_{G-1}) = model(x_i, *law) + o_{set i},
     the last set's offset minus the sum of the others (they sum to zero: the law is that of the
-    average floe set). ``xdata`` is (x, row index)."""
+    average floe set; without free offsets, one set of offset 0). ``xdata`` is (x, row index)."""
     def f(xi, *q):
         x, i = xi
-        off = np.append(q[k:], -np.sum(q[k:])) if n_sets > 1 else np.zeros(1)
+        off = np.append(q[k:], -np.sum(q[k:]))
         return model(x, *q[:k]) + off[sets[i.astype(int)]]
     return f
 
@@ -174,7 +174,6 @@ class _Solution:
     pcov: np.ndarray
     labels: np.ndarray
     sets: np.ndarray
-    n_offsets: int
 
     @property
     def residuals(self) -> np.ndarray:
@@ -190,15 +189,15 @@ def _solve(model, k: int, d: pd.DataFrame, y: str, p0, bounds, offsets: bool) ->
     fitted to ``d[y]`` against I, weighted by ``d[y_se]``; raises RuntimeError or ValueError when
     least squares fails."""
     x, yv, sigma = d.inertial_number.to_numpy(), d[y].to_numpy(), d[f"{y}_se"].to_numpy()
-    labels, sets = np.unique(floe_sets(d).to_numpy(dtype=str), return_inverse=True)
+    labels, sets = np.unique(floe_sets(d).to_numpy(), return_inverse=True)
     n_off = _n_offsets(d, offsets)
-    f = _with_offsets(model, k, sets if n_off else np.zeros(len(x), dtype=int), n_off + 1)
+    f = _with_offsets(model, k, sets if n_off else np.zeros(len(x), dtype=int))
     xi = np.vstack([x, np.arange(len(x))])
     # absolute_sigma=True: the covariance of the stated errors (scaled by the caller).
     popt, pcov = optimize.curve_fit(f, xi, yv, p0=[*p0, *np.zeros(n_off)], sigma=sigma, absolute_sigma=True,
                                     bounds=([*bounds[0], *[-1.0] * n_off], [*bounds[1], *[1.0] * n_off]),
                                     maxfev=20000)
-    return _Solution(f, xi, yv, sigma, popt, pcov, labels, sets, n_off)
+    return _Solution(f, xi, yv, sigma, popt, pcov, labels, sets)
 
 
 def _fit(model, names, d, y, p0, bounds, min_p_value: float, offsets: bool = False) -> dict:
@@ -263,16 +262,19 @@ def _offsets(sol: _Solution, cov, gof: dict, model, names, d, y, p0, bounds) -> 
     counts = np.bincount(sets, minlength=n_sets)
     table = {str(lb): {"offset": float(v), "se": float(s), "n_points": int(c)}
              for lb, v, s, c in zip(labels, values, se, counts)}
-    common = _fit(model, names, d, y, p0, bounds, 1e-300)
-    if "chi2" not in common or not gof["dof"] > 0:
-        return {"floe_set_offsets": table, "floe_sets_differ": {"tested": False, "why": common["status"]}}
     df1, k = n_sets - 1, len(names)
-    delta = common["chi2"] - gof["chi2"]
+    try:
+        common = _solve(model, k, d, y, p0, bounds, False).residuals
+    except (RuntimeError, ValueError) as exc:
+        return {"floe_set_offsets": table, "floe_sets_differ": {"tested": False, "why": f"the common law failed: {exc}"}}
+    chi2_common, dof_common = float(np.sum(common**2)), len(d) - k
+    delta = chi2_common - gof["chi2"]
     p = float(stats.chi2.sf(delta, df1))
     F = (delta / df1) / (gof["chi2"] / gof["dof"])
     leave_one_out = []
     for i in range(len(d)):
         rest = d.drop(index=d.index[i])
+        # Only where every set keeps a point and the law with offsets keeps a degree of freedom.
         if floe_sets(rest).nunique() == n_sets and len(rest) > k + df1:
             try:
                 leave_one_out.append(float(stats.chi2.sf(_delta_chi2(model, k, rest, y, p0, bounds), df1)))
@@ -282,11 +284,12 @@ def _offsets(sol: _Solution, cov, gof: dict, model, names, d, y, p0, bounds) -> 
     differ = p < FLOE_SETS_DIFFER_P
     return {"floe_set_offsets": table,
             "floe_sets_differ": {"tested": True, "delta_chi2": float(delta), "dof": df1, "p_value": p,
-                                 "differ": bool(differ), "p_value_leave_one_out": [lo_p, hi_p],
+                                 "differ": bool(differ), "n_leave_one_out": len(leave_one_out),
+                                 "p_value_leave_one_out": [lo_p, hi_p],
                                  "robust": bool(hi_p < FLOE_SETS_DIFFER_P if differ else lo_p >= FLOE_SETS_DIFFER_P),
                                  "F": float(F), "F_dof": [df1, gof["dof"]], "F_p_value": float(stats.f.sf(F, df1, gof["dof"])),
-                                 "reduced_chi2_common_law": common["reduced_chi2"],
-                                 "chi2_p_value_common_law": common["chi2_p_value"]}}
+                                 "reduced_chi2_common_law": chi2_common / dof_common,
+                                 "chi2_p_value_common_law": float(stats.chi2.sf(chi2_common, dof_common))}}
 
 
 def _status(res: dict) -> dict:
@@ -333,7 +336,7 @@ def _extrapolated(res: dict, name: str, measured, rule: str) -> None:
         res.setdefault("extrapolated_why", {})[name] = f"{name} = {res[name]:.3g} outside the {rule} [{lo:.3g}, {hi:.3g}]"
 
 
-def _fit_mu(d: pd.DataFrame, min_p_value: float, offsets: bool = False) -> dict:
+def _fit_mu(d: pd.DataFrame, min_p_value: float, offsets: bool) -> dict:
     """The mu(I) fit of the points ``d`` with its checks (see :func:`fit_mu_of_I`)."""
     y = d.mu.to_numpy()
     p0 = [max(float(np.min(y)), 0.0), float(np.max(y)) + 0.05, float(np.median(d.inertial_number))] if len(d) else []
@@ -397,8 +400,8 @@ def _law_rows(df, d, selection: dict, law_shear_mode: str) -> pd.Series:
     """Which of the selected rows ``d`` the law takes; counts the others in ``selection``."""
     modes = law_shear_modes(df, law_shear_mode)
     selection["law_shear_mode"] = law_shear_mode
-    selection["law_shear_modes"] = modes if modes is not None else sorted(map(str, df.get("shear_mode", pd.Series(
-        dtype=object)).unique()))
+    everything = sorted(map(str, df.shear_mode.unique())) if "shear_mode" in df else []
+    selection["law_shear_modes"] = modes if modes is not None else everything
     law = d.shear_mode.isin(modes) if modes is not None else pd.Series(True, index=d.index)
     selection["removed"]["other shear mode"] = int((~law).sum())
     return law
@@ -454,8 +457,7 @@ def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_
     res = _fit_mu(d[law], min_p_value, floe_set_offsets)
     res["selection"] = selection
     if "shear_mode" in df:
-        res["other_modes"] = {str(m): compare_rows(res, d[~law & (d.shear_mode == m)])
-                              for m in sorted(d[~law].shear_mode.unique())}
+        res["other_modes"] = {str(m): compare_rows(res, d[d.shear_mode == m]) for m in sorted(d[~law].shear_mode.unique())}
         res["by_mode"] = {str(m): _fit_mu(d[d.shear_mode == m], min_p_value, floe_set_offsets)
                           for m in sorted(df.shear_mode.unique())}
         res["mode_comparison"] = compare_modes(res["by_mode"])

@@ -497,3 +497,180 @@ def test_rows_outside_the_law_range_are_marked_extrapolated():
     assert 0 < res["other_modes"]["wall"]["n_inside_I_range"] < 30
     nolaw = fit.compare_rows({"status": "not fitted: 0 selected points for 3 parameters"}, df[~le])
     assert nolaw == {"n_points": 30, "compared": False, "why": "no law (not fitted: 0 selected points for 3 parameters)"}
+
+
+# --- exact records of the law's comparisons and tests (each key and value checked) ----------
+
+def _law(offsets=None, cov=None):
+    """A law record as fit_mu_of_I writes it: mu_0 0.25, mu_inf 0.75, I_0 0.5 over I = 0.1-2."""
+    res = {"parameters": list(fit.MU_PARAMETERS), "mu_0": 0.25, "mu_inf": 0.75, "I_0": 0.5,
+           "covariance": cov if cov is not None else np.zeros((3, 3)).tolist(), "I_range_used": [0.1, 2.0],
+           "n_points": 20, "status": "ok"}
+    if offsets is not None:
+        res["floe_set_offsets"] = offsets
+    return res
+
+
+def test_compare_rows_writes_every_row_against_the_law_with_its_sets_offset():
+    res = _law({"alpha 1.2, beta 20 m": {"offset": 0.25, "se": 0.01, "n_points": 5}})
+    rows = pd.DataFrame({"alpha": [1.2, 1.8, 1.2], "beta": [20.0, 20.0, 20.0], "theta_deg": [24.0, np.nan, 27.0],
+                         # at I = I_0 the law is (mu_0 + mu_inf) / 2 = 0.5; se 0.25: z exact in binary
+                         "inertial_number": [0.5, 0.5, 0.05], "mu": [1.25, 0.0, 0.75], "mu_se": [0.25, 0.25, 0.25]})
+    law_3 = rheologies.mu_of_I(0.05, 0.25, 0.75, 0.5)
+    out = fit.compare_rows(res, rows)
+    z3 = (0.75 - law_3 - 0.25) / 0.25
+    assert out == {"compared": True, "n_points": 3, "n_inside_I_range": 2,
+                   "rms_z": pytest.approx(np.sqrt((4.0 + 4.0 + z3**2) / 3)), "max_abs_z": pytest.approx(max(2.0, abs(z3))),
+                   "on_the_law": abs(z3) <= 2.0,
+                   "rows": [{"floe_set": "alpha 1.2, beta 20 m", "theta_deg": 24.0, "I": 0.5, "mu": 1.25, "z": 2.0,
+                             "inside_I_range": True},
+                            {"floe_set": "alpha 1.8, beta 20 m", "theta_deg": None, "I": 0.5, "mu": 0.0, "z": -2.0,
+                             "inside_I_range": True},
+                            {"floe_set": "alpha 1.2, beta 20 m", "theta_deg": 27.0, "I": 0.05, "mu": 0.75,
+                             "z": pytest.approx(z3), "inside_I_range": False}]}
+    # |z| = 2 exactly is on the law; the law's own se widens the denominator.
+    on = fit.compare_rows(res, rows.iloc[:2])
+    assert on["on_the_law"] is True and on["max_abs_z"] == 2.0
+    cov = np.diag([0.01, 0.0, 0.0]).tolist()  # mu_0's variance: at I = I_0 the curve's se is 0.05
+    wide = fit.compare_rows(_law(cov=cov), rows.iloc[:1].assign(alpha=1.0))  # a set without offset: 0
+    assert wide["rows"][0]["z"] == pytest.approx((1.25 - 0.5) / np.hypot(0.25, 0.05), rel=1e-6)
+    # Without a theta column (Lees-Edwards rows), theta_deg is None.
+    assert fit.compare_rows(res, rows.drop(columns="theta_deg"))["rows"][0]["theta_deg"] is None
+    assert fit.compare_rows(res, rows.iloc[:0]) == {"n_points": 0, "compared": False, "why": "no rows"}
+    assert fit.compare_rows({}, rows) == {"n_points": 3, "compared": False, "why": "no law (no fit)"}
+
+
+def test_compare_modes_record_in_full():
+    a = _law()
+    b = {**_law(), "mu_0": 0.3, "I_range_used": [0.5, 4.0]}
+    cov = np.diag([1e-4, 1e-4, 1e-4]).tolist()
+    a, b = {**a, "covariance": cov}, {**b, "covariance": cov}
+    out = fit.compare_modes({"wall": a, "lees_edwards": b})
+    grid = np.logspace(np.log10(0.5), np.log10(2.0), 50)  # the overlap, 50 points
+    diff = rheologies.mu_of_I(grid, 0.3, 0.75, 0.5) - rheologies.mu_of_I(grid, 0.25, 0.75, 0.5)
+
+    def se(mu_0, mu_inf, I_0):  # the delta method with the analytic gradient of mu(I)
+        q = 1.0 / (I_0 / grid + 1.0)
+        return np.sqrt(1e-4 * ((1 - q) ** 2 + q**2 + ((mu_inf - mu_0) * q**2 / grid) ** 2))
+    z = np.abs(diff) / np.hypot(se(0.3, 0.75, 0.5), se(0.25, 0.75, 0.5))
+    assert out == {"compared": True, "modes": ["lees_edwards", "wall"], "I_range": [0.5, 2.0],
+                   "max_abs_difference": pytest.approx(np.abs(diff).max()), "max_z": pytest.approx(z.max(), rel=1e-5),
+                   "z_limit": 2.0, "agree": bool(z.max() <= 2.0)}
+    assert z.max() > 2.0
+    loose = fit.compare_modes({"wall": a, "lees_edwards": b}, max_z=out["max_z"])  # at the limit: agree
+    assert loose["agree"] is True and loose["z_limit"] == out["max_z"]
+    same = fit.compare_modes({"wall": a, "lees_edwards": a})
+    assert same["max_z"] == 0.0 and same["agree"] is True  # at the limit 2 and below it: agree
+    apart = fit.compare_modes({"wall": a, "lees_edwards": {**b, "I_range_used": [2.0, 4.0]}})
+    assert apart == {"compared": False, "why": "the I ranges of the points do not overlap (lees_edwards [2.0, 4.0], "
+                                               "wall [0.1, 2.0])"}
+    one = {"wall": a}
+    assert fit.compare_modes(one) == {"compared": False, "why": "one shear mode only"}
+    missing = fit.compare_modes({"wall": {"status": "not fitted: x"}, "lees_edwards": {"status": "poor: y"}})
+    assert missing == {"compared": False, "why": "no fit of each mode (wall: not fitted: x, lees_edwards: poor: y)"}
+
+
+def test_points_used_follows_the_fits_own_record():
+    df = _two_modes(np.random.default_rng(41))
+    df.loc[:4, "steady"] = False
+    df.loc[5:9, "quasi_static"] = True
+    assert len(fit.points_used(df, {})) == 50  # no record: steady, not quasi-static, every mode
+    both = {"selection": {"include_unsteady": True, "include_quasi_static": True, "law_shear_modes": ["wall"]}}
+    assert fit.points_used(df, both).index.equals(df.index[df.shear_mode == "wall"])
+    unsteady = {"selection": {"include_unsteady": True}}
+    assert len(fit.points_used(df, unsteady)) == 55
+    quasi = {"selection": {"include_quasi_static": True}}
+    assert len(fit.points_used(df, quasi)) == 55
+    # A table without the mode column: every selected row.
+    assert len(fit.points_used(df.drop(columns="shear_mode"), both)) == 60
+
+
+def test_floe_set_labels_pooled_counts_and_drag_models_in_full():
+    d = pd.DataFrame({"alpha": [1.2, 1.8], "beta": [20.0, 30.5]}, index=[7, 9])
+    labels = fit.floe_sets(d)
+    assert labels.tolist() == ["alpha 1.2, beta 20 m", "alpha 1.8, beta 30.5 m"] and labels.index.tolist() == [7, 9]
+    for cols in (["alpha"], ["beta"]):
+        one = fit.floe_sets(d[cols])
+        assert one.tolist() == ["all rows", "all rows"] and one.index.tolist() == [7, 9]
+    assert fit.pooled(pd.DataFrame({"version": ["A"]})) == {"shear_modes": {}, "drag_models": {}}
+    assert fit.pooled(pd.DataFrame({"shear_mode": ["wall"]})) == {"shear_modes": {}, "drag_models": {}}
+    assert fit.drag_model("C", "wall") == "unknown (version C, wall)"
+    assert fit.law_shear_modes(_two_modes(np.random.default_rng(1))) is None  # default: pooled
+
+
+def test_floe_set_offsets_records_of_edge_cases():
+    df = _floe_sets(np.random.default_rng(35), [0.02, -0.02, 0.0, 0.0])
+    one = fit.fit_mu_of_I(df[(df.alpha == 1.2) & (df.beta == 20.0)], floe_set_offsets=True)
+    assert one["floe_set_offsets"] == {"alpha 1.2, beta 20 m": {"offset": 0.0, "se": 0.0, "n_points": 15}}
+    assert one["floe_sets_differ"] == {"tested": False, "why": "one floe set"}
+    two = fit.fit_mu_of_I(df[df.alpha == 1.2], floe_set_offsets=True)  # two sets: one free offset
+    assert two["dof"] == 30 - 4 and two["floe_sets_differ"]["tested"] and two["floe_sets_differ"]["dof"] == 1
+    o = two["floe_set_offsets"]
+    assert o["alpha 1.2, beta 20 m"]["offset"] == pytest.approx(-o["alpha 1.2, beta 30 m"]["offset"])
+    assert o["alpha 1.2, beta 20 m"]["se"] == pytest.approx(o["alpha 1.2, beta 30 m"]["se"])
+    assert o["alpha 1.2, beta 20 m"]["offset"] == pytest.approx(0.02, abs=4 * o["alpha 1.2, beta 20 m"]["se"])
+    t = two["floe_sets_differ"]
+    common = fit.fit_mu_of_I(df[df.alpha == 1.2])
+    assert t["F"] == pytest.approx((t["delta_chi2"] / 1) / (two["chi2"] / two["dof"]))
+    assert t["F_dof"] == [1, 26] and t["F_p_value"] == pytest.approx(stats.f.sf(t["F"], 1, 26))
+    assert t["chi2_p_value_common_law"] == pytest.approx(common["chi2_p_value"])
+    assert t["n_leave_one_out"] == 30
+    # Too few points to leave one out: no leave-one-out p-values, and robust is false.
+    few = fit.fit_mu_of_I(df.groupby(["alpha", "beta"]).head(2), floe_set_offsets=True)  # 8 points, 6 parameters
+    assert few["dof"] == 2 and few["floe_sets_differ"]["n_leave_one_out"] == 8
+    tiny = fit.fit_mu_of_I(pd.concat([df.groupby(["alpha", "beta"]).head(1), df.head(1 + 1).tail(1)]),
+                           floe_set_offsets=True)  # 5 points, 6 parameters: not fitted
+    assert tiny["status"].startswith("not fitted: 5 selected points")
+    sparse = pd.concat([df[df.alpha == 1.2], df[(df.alpha == 1.8) & (df.beta == 20.0)].head(1)])
+    res = fit.fit_mu_of_I(sparse, floe_set_offsets=True)  # a set of one point: leaving it out drops the set
+    assert res["floe_sets_differ"]["n_leave_one_out"] == len(sparse) - 1
+    minimal = pd.concat([df[(df.alpha == 1.2) & (df.beta == 20.0)].head(3), df[(df.alpha == 1.2) & (df.beta == 30.0)].head(2),
+                         df[(df.alpha == 1.8) & (df.beta == 20.0)].head(1)])  # 6 points = 3 + 2 offsets + 1
+    rec = fit.fit_mu_of_I(minimal, floe_set_offsets=True)["floe_sets_differ"]
+    assert rec["n_leave_one_out"] == 0 and np.isnan(rec["p_value_leave_one_out"]).all() and rec["robust"] is False
+
+
+def test_the_common_law_failing_leaves_the_sets_untested(monkeypatch):
+    df = _floe_sets(np.random.default_rng(36), [0.02, -0.02, 0.0, 0.0])
+    solve = fit._solve
+
+    def failing_common(model, k, d, y, p0, bounds, offsets):
+        if not offsets:
+            raise RuntimeError("no convergence")
+        return solve(model, k, d, y, p0, bounds, offsets)
+    monkeypatch.setattr(fit, "_solve", failing_common)
+    res = fit.fit_mu_of_I(df, floe_set_offsets=True)
+    assert res["status"] == "ok" and len(res["floe_set_offsets"]) == 4
+    assert res["floe_sets_differ"] == {"tested": False, "why": "the common law failed: no convergence"}
+
+
+def test_band_takes_the_fits_degrees_of_freedom_and_offsets_carry_to_each_mode():
+    df = _floe_sets(np.random.default_rng(37), [0.02, -0.02, 0.01, -0.01])
+    res = fit.fit_mu_of_I(df.assign(shear_mode="lees_edwards", version="B"), law_shear_mode="auto",
+                          floe_set_offsets=True)
+    assert res["dof"] == 60 - 3 - 3
+    x = np.array([0.01, 0.1, 1.0])
+    lo, hi = fit.confidence_band(rheologies.mu_of_I, res, x)
+    f0, se = fit.curve_se(rheologies.mu_of_I, res, x)
+    assert_allclose((hi - lo) / 2, stats.t.ppf(0.975, 54) * se, rtol=1e-12)  # t of the fit's dof, not n - 3
+    assert set(res["by_mode"]["lees_edwards"]["floe_set_offsets"]) == set(res["floe_set_offsets"])
+    assert res["valid_for"] == (f"I in [{df.inertial_number.min():.3g}, {df.inertial_number.max():.3g}] only (the I "
+                                "range fitted); outside it the law is an extrapolation")
+    pooled = fit.fit_mu_of_I(_two_modes(np.random.default_rng(38)), law_shear_mode="pooled")
+    assert pooled["selection"]["law_shear_modes"] == ["lees_edwards", "wall"]
+    phi = fit.fit_phi_of_I(_two_modes(np.random.default_rng(38)), law_shear_mode="auto")
+    assert phi["pooled"] == {"shear_modes": {"lees_edwards": 30},
+                             "drag_models": {fit.DRAG_MODELS[("B", "lees_edwards")]: 30}}
+
+
+def test_leave_one_out_p_values_are_the_refits_without_each_point():
+    df = _floe_sets(np.random.default_rng(39), [0.01, -0.01, 0.0, 0.0], n=5)
+    rec = fit.fit_mu_of_I(df, floe_set_offsets=True)["floe_sets_differ"]
+    p = []
+    for i in df.index:
+        rest = df.drop(index=i)
+        with_sets, common = fit.fit_mu_of_I(rest, floe_set_offsets=True), fit.fit_mu_of_I(rest)
+        p.append(stats.chi2.sf(common["chi2"] - with_sets["chi2"], 3))
+    assert rec["n_leave_one_out"] == 20
+    assert_allclose(rec["p_value_leave_one_out"], [min(p), max(p)], rtol=1e-6)
+    assert rec["robust"] == (max(p) < 0.05 if rec["differ"] else min(p) >= 0.05)
