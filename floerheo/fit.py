@@ -219,6 +219,11 @@ def _fit(model, names, d, y, p0, bounds, min_p_value: float, offsets: bool = Fal
     gof = goodness_of_fit(sol.residuals, k + n_off, min_p_value)
     factor = max(1.0, gof["reduced_chi2"])
     pcov = sol.pcov * factor
+    # A parameter the data do not move has a zero singular value: curve_fit's pseudo-inverse gives
+    # it variance 0, which would read as exact. It is unconstrained: infinite variance.
+    untouched = ~(np.diag(pcov) > 0)
+    pcov[untouched, :] = np.inf
+    pcov[:, untouched] = np.inf
     se = np.sqrt(np.diag(pcov))
     lo, hi = bounds
     popt = sol.popt

@@ -674,3 +674,52 @@ def test_leave_one_out_p_values_are_the_refits_without_each_point():
     assert rec["n_leave_one_out"] == 20
     assert_allclose(rec["p_value_leave_one_out"], [min(p), max(p)], rtol=1e-6)
     assert rec["robust"] == (max(p) < 0.05 if rec["differ"] else min(p) >= 0.05)
+
+
+def test_the_reported_law_and_offsets_reproduce_the_fitted_chi2():
+    df = _floe_sets(np.random.default_rng(42), [0.03, -0.01, -0.02, 0.0])
+    res = fit.fit_mu_of_I(df, floe_set_offsets=True)
+    off = fit.floe_sets(df).map({k: o["offset"] for k, o in res["floe_set_offsets"].items()})
+    pred = rheologies.mu_of_I(df.inertial_number, *(res[k] for k in fit.MU_PARAMETERS)) + off
+    assert np.sum(((df.mu - pred) / df.mu_se) ** 2) == pytest.approx(res["chi2"], rel=1e-9)
+    t = res["floe_sets_differ"]
+    assert t["F"] == pytest.approx((t["delta_chi2"] / 3) / (res["chi2"] / res["dof"]))
+
+
+def test_a_failed_leave_one_out_refit_is_skipped_not_the_rest(monkeypatch):
+    df = _floe_sets(np.random.default_rng(43), [0.01, -0.01, 0.0, 0.0], n=5)
+    delta_chi2, calls = fit._delta_chi2, []
+
+    def first_fails(*args):
+        calls.append(1)
+        if len(calls) == 1:
+            raise RuntimeError("no convergence")
+        return delta_chi2(*args)
+    monkeypatch.setattr(fit, "_delta_chi2", first_fails)
+    assert fit.fit_mu_of_I(df, floe_set_offsets=True)["floe_sets_differ"]["n_leave_one_out"] == 20 - 1
+
+
+def test_compare_modes_takes_the_first_two_modes_by_name_and_the_whole_overlap():
+    a = {**_law(), "covariance": np.diag([1e-4] * 3).tolist()}
+    b = {**a, "mu_inf": 0.8}  # apart most at the top of the overlap
+    c = {**a, "mu_0": 0.2}
+    out = fit.compare_modes({"wall": a, "lees_edwards": b, "z_mode": c})
+    assert out["modes"] == ["lees_edwards", "wall"]
+    grid = np.logspace(np.log10(0.1), np.log10(2.0), 50)
+    diff = rheologies.mu_of_I(grid, 0.25, 0.8, 0.5) - rheologies.mu_of_I(grid, 0.25, 0.75, 0.5)
+    assert out["max_abs_difference"] == pytest.approx(np.abs(diff).max(), rel=1e-12)
+
+
+def test_compare_rows_between_two_and_three_se_is_off_the_law():
+    out = fit.compare_rows(_law(), pd.DataFrame({"inertial_number": [0.5], "mu": [0.5 + 2.5 * 0.25], "mu_se": [0.25]}))
+    assert out["max_abs_z"] == pytest.approx(2.5) and out["on_the_law"] is False
+
+
+def test_phi_fits_carry_no_floe_set_offsets_and_an_untouched_parameter_has_no_finite_se():
+    phi = fit.fit_phi_of_I(_floe_sets(np.random.default_rng(44), [0.0] * 4))
+    assert "floe_set_offsets" not in phi["linear"] and "floe_set_offsets" not in phi["tanh"]
+    df = _synthetic(np.random.default_rng(45))
+    res = fit._fit(lambda I, a, b: a + 0.0 * b * I, ["a", "b"], df, "mu", [0.3, 1.0], ([-1.0, -1.0], [1.0, 10.0]), 1e-3)
+    flat = [v for row in res["covariance"] for v in row]
+    assert all(isinstance(v, float) for v in flat) and np.isnan(flat).any()  # JSON-safe NaN, never None
+    assert "b has no finite standard error" in res["problems"]
