@@ -67,13 +67,22 @@ def test_successful_rerun_removes_the_failed_log(tmp_path):
 
 # A python process running a long deck (two floes, outputs every 10 000 steps, 1e9 steps).
 _LONG_RUN = f"""
-import sys
+import faulthandler, signal, sys
+faulthandler.register(signal.SIGUSR1)  # where it is, should a signal go unanswered (the test asks)
 sys.path.insert(0, {str(REPO)!r})
 from floerheo.lammps_run import run_deck
 out = sys.argv[1]
 run_deck({str(DECKS / "output_steps.lmp")!r}, {{"n_spinup": 0, "n_window": 10**9, "n_out": 10000}},
          {{"frames.dump": out + "/frames.dump", "series.txt": out + "/series.txt"}}, out + "/log.lammps")
 """
+
+
+def _signal_masks(pid: int) -> dict:
+    """SigBlk, SigIgn and SigCgt of a process (hex masks from /proc), {} once it is gone."""
+    with contextlib.suppress(OSError):
+        lines = Path(f"/proc/{pid}/status").read_text().splitlines()
+        return dict(line.split(":\t") for line in lines if line.startswith(("SigBlk", "SigIgn", "SigCgt")))
+    return {}
 
 
 def _running_in_group(pgid: int) -> list[str]:
@@ -100,7 +109,15 @@ def test_signal_leaves_no_scratch_no_partial_outputs_no_process(tmp_path, signum
             assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()[0]
             time.sleep(0.05)
         (os.killpg if whom == "process group" else os.kill)(proc.pid, signum)
-        output = proc.communicate(timeout=60)[0]
+        try:
+            output = proc.communicate(timeout=60)[0]
+        except subprocess.TimeoutExpired:
+            status = _signal_masks(proc.pid)
+            os.kill(proc.pid, signal.SIGUSR1)  # the Python stack of the runner, then give up
+            time.sleep(1.0)
+            os.killpg(proc.pid, signal.SIGKILL)
+            pytest.fail(f"no exit 60 s after signal {signum!r} to the {whom}; the runner's signal masks {status}; "
+                        f"output:\n{proc.communicate()[0]}")
         assert proc.returncode == exit_status, output
         assert list(tmp_path.iterdir()) == []  # no scratch folder, no partial dump, no log
         assert _running_in_group(proc.pid) == []  # LAMMPS stopped too (a zombie is not running)
