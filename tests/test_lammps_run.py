@@ -69,6 +69,9 @@ def test_successful_rerun_removes_the_failed_log(tmp_path):
 _LONG_RUN = f"""
 import faulthandler, signal, sys
 faulthandler.register(signal.SIGUSR1)  # where it is, should a signal go unanswered (the test asks)
+# SIGINT live, as in a terminal's job, whatever started the tests (a shell's background job
+# inherits SIGINT ignored, and the runner rightly leaves an ignored signal ignored).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, {str(REPO)!r})
 from floerheo.lammps_run import run_deck
 out = sys.argv[1]
