@@ -288,7 +288,7 @@ def _floe_set_laws(ax, fit_result: dict, colours: dict) -> list:
     grid = np.logspace(*np.log10(fit_result["I_range_used"]), 100)
     law = rheologies.mu_of_I(grid, *(fit_result[k] for k in fit.MU_PARAMETERS))
     for (a, b), c in colours.items():
-        o = offsets.get(f"alpha {a:g}, beta {b:g} m")
+        o = offsets.get(fit.floe_set_label(a, b))
         if o is not None:
             ax.plot(grid, law + o["offset"], "-", color=c, lw=0.8, alpha=0.8, gid=f"floe_set_law|{a:g}|{b:g}")
     return [Line2D([], [], ls="-", lw=0.8, color="0.4", label="each floe set's law (its offset)")]

@@ -5,7 +5,8 @@ Which rows of ``rheology.csv`` a fit uses is decided in one place, :func:`select
 which shear mode's rows make the law in :func:`law_shear_modes` (``fit.law_shear_mode``; the
 other mode's rows are compared with the law row by row, :func:`compare_rows`). With
 ``fit.floe_set_offsets`` the mu(I) law carries a constant per floe set, summing to zero (the law
-of the average floe set), and an F-test says whether the sets differ. Points are weighted by their block-averaged standard errors. The covariance is that of
+of the average floe set), and a chi-square difference test says whether the sets differ. Points
+are weighted by their block-averaged standard errors. The covariance is that of
 the stated errors (absolute sigma) scaled by max(1, reduced chi2) (``covariance_scale_factor``):
 scatter beyond the error bars widens the band instead of being hidden, and scatter below them
 never narrows it (a reduced chi-square below 1 on a few points is as likely chance as
@@ -38,8 +39,8 @@ MAX_RELATIVE_SE = 0.5
 # chi-square p-value is below it does not describe its points within their errors.
 MIN_P_VALUE = 1e-3
 
-# The floe sets differ (floe_sets_differ) when the F-test's p-value of the common law against
-# the law with floe-set offsets is below this.
+# The floe sets differ (floe_sets_differ) when the p-value of the chi-square difference of the
+# common law against the law with floe-set offsets is below this.
 FLOE_SETS_DIFFER_P = 0.05
 
 # fit.law_shear_mode: which shear modes' rows a law is fitted to (law_shear_modes).
@@ -144,12 +145,17 @@ def goodness_of_fit(normalised_residuals, n_parameters: int, min_p_value: float)
     return out
 
 
+def floe_set_label(alpha: float, beta_m: float) -> str:
+    """The label of a floe set in the fit JSON, e.g. 'alpha 1.2, beta 20 m'."""
+    return f"alpha {alpha:g}, beta {beta_m:g} m"
+
+
 def floe_sets(d: pd.DataFrame) -> pd.Series:
-    """The floe set (alpha, beta) of each row as a label, e.g. 'alpha 1.2, beta 20 m' (one unnamed
-    set for a table without the columns)."""
+    """The floe set (alpha, beta) of each row as its :func:`floe_set_label` (one unnamed set for
+    a table without the columns)."""
     if "alpha" not in d or "beta" not in d:
         return pd.Series("all rows", index=d.index)
-    return pd.Series([f"alpha {a:g}, beta {b:g} m" for a, b in zip(d.alpha, d.beta)], index=d.index)
+    return pd.Series([floe_set_label(a, b) for a, b in zip(d.alpha, d.beta)], index=d.index)
 
 
 def _with_offsets(model, k: int, sets: np.ndarray):
@@ -459,11 +465,13 @@ def fit_mu_of_I(df: pd.DataFrame, include_unsteady: bool = False, include_quasi_
     ``ok``)."""
     d, selection = select_points(df, "mu", include_unsteady, include_quasi_static)
     law = _law_rows(df, d, selection, law_shear_mode)
-    res = _fit_mu(d[law], min_p_value, floe_set_offsets)
-    res["selection"] = selection
+    law_fit = _fit_mu(d[law], min_p_value, floe_set_offsets)
+    res = {**law_fit, "selection": selection}
     if "shear_mode" in df:
         res["other_modes"] = {str(m): compare_rows(res, d[d.shear_mode == m]) for m in sorted(d[~law].shear_mode.unique())}
-        res["by_mode"] = {str(m): _fit_mu(d[d.shear_mode == m], min_p_value, floe_set_offsets)
+        # A mode whose rows are the law's rows has the law as its own fit (not fitted twice).
+        res["by_mode"] = {str(m): law_fit if d.index[d.shear_mode == m].equals(d.index[law])
+                          else _fit_mu(d[d.shear_mode == m], min_p_value, floe_set_offsets)
                           for m in sorted(df.shear_mode.unique())}
         res["mode_comparison"] = compare_modes(res["by_mode"])
     return res

@@ -52,15 +52,20 @@ def collect(steps_csvs, profiles_csvs, rheology_csv, profiles_csv):
     write_atomically(profiles_csv, pd.concat([pd.read_csv(p) for p in profiles_csvs]).to_csv(index=False))
 
 
-def fits(cfg, rheology_csv, version, mu_json, phi_json):
-    df = pd.read_csv(rheology_csv)
-    d = df[df.version == version]
+def fit_version(cfg, d: pd.DataFrame, version: str) -> tuple[dict, dict]:
+    """The mu(I) and phi(I) fits of one version's rows ``d`` with the config's fit section."""
     f = cfg["fit"]
     options = (f["include_unsteady"], f["include_quasi_static"], f["min_p_value"], f["law_shear_mode"])
     mu = fit.fit_mu_of_I(d, *options, floe_set_offsets=f["floe_set_offsets"])
     phi = fit.fit_phi_of_I(d, *options)
     for res in (mu, phi):
         res["version"] = version
+    return mu, phi
+
+
+def fits(cfg, rheology_csv, version, mu_json, phi_json):
+    df = pd.read_csv(rheology_csv)
+    mu, phi = fit_version(cfg, df[df.version == version], version)
     write_atomically(mu_json, json.dumps(mu, indent=2))
     write_atomically(phi_json, json.dumps(phi, indent=2))
     log.info("version %s: mu(I) %s (%d points; removed %s); phi(I) linear %s, tanh %s", version, mu["status"],

@@ -27,10 +27,12 @@ sys.path.insert(0, str(HERE))
 from common import write_markdown  # noqa: E402
 from run import CONFIG, RECORD, RESULTS, done, group_path, planned  # noqa: E402
 
-from floerheo import config, figures, fit  # noqa: E402
+from floerheo import config, fit, results, stages  # noqa: E402
 
 FIGURES = HERE / "figures"
-FIGURE_SET = ("mu_I", "phi_I", "tau_vs_gamma_dot", "velocity_profiles", "gamma_dot_vs_fsd")
+# floerheo.stages.plot's outputs and the file name of each here.
+FIGURE_SET = {"mu_I": "mu_I", "phi_I": "phi_I", "tau": "tau_vs_gamma_dot", "profiles": "velocity_profiles",
+              "fsd": "gamma_dot_vs_fsd"}
 
 
 def load() -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
@@ -44,28 +46,24 @@ def load() -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
 
 
 def fits(cfg: dict, rows: pd.DataFrame) -> dict:
-    f = cfg["fit"]
+    """Each version's fits as the workflow makes them (floerheo.stages.fit_version), kept in fits/."""
     out = {}
+    (HERE / "fits").mkdir(exist_ok=True)
     for v in sorted(rows.version.unique()):
-        d = rows[rows.version == v]
-        options = (f["include_unsteady"], f["include_quasi_static"], f["min_p_value"], f["law_shear_mode"])
-        out[v] = {"mu": fit.fit_mu_of_I(d, *options, floe_set_offsets=f["floe_set_offsets"]),
-                  "phi": fit.fit_phi_of_I(d, *options)}
+        mu, phi = stages.fit_version(cfg, rows[rows.version == v], v)
+        out[v] = {"mu": mu, "phi": phi}
         for name, res in out[v].items():
-            (HERE / "fits").mkdir(exist_ok=True)
             (HERE / "fits" / f"{name}_I_fit_version_{v}.json").write_text(json.dumps(res, indent=2) + "\n")
     return out
 
 
 def draw(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict) -> None:
+    """The workflow's figure set of each version (floerheo.stages.plot)."""
     FIGURES.mkdir(exist_ok=True)
     for v, res in fitted.items():
-        d, p = rows[rows.version == v], profiles[profiles.version == v]
-        figures.mu_of_I(d, res["mu"], FIGURES / f"mu_I_version_{v}.png", v)
-        figures.phi_of_I(d, res["phi"], FIGURES / f"phi_I_version_{v}.png", v)
-        figures.tau_vs_gamma_dot(d, FIGURES / f"tau_vs_gamma_dot_version_{v}.png", v)
-        figures.velocity_profiles(p, FIGURES / f"velocity_profiles_version_{v}.png", v, d)
-        figures.gamma_dot_vs_fsd(d, FIGURES / f"gamma_dot_vs_fsd_version_{v}.png", v)
+        tables = results.VersionResults(v, rows[rows.version == v], profiles[profiles.version == v], res["mu"],
+                                        res["phi"])
+        stages.plot(tables, {key: FIGURES / f"{name}_version_{v}.png" for key, name in FIGURE_SET.items()})
 
 
 def group_table(records: pd.DataFrame, rows: pd.DataFrame) -> list[str]:
@@ -177,7 +175,7 @@ def main() -> None:
         lines += ["## Fits (the finished groups' rows)", ""] + fit_lines(fitted) + [""]
         lines += ["## Figures", ""]
         for v in fitted:
-            lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET] + [""]
+            lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET.values()] + [""]
     lines += reference_lines(reference_rows())
     if todo:
         lines += ["## Still to run", "",
