@@ -75,7 +75,8 @@ def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra:
     t0 = time.perf_counter()
     names = shear.output_names(cfg) if publish is None else publish
     run = run_deck(deck or INPUTS_DIR / "shear_wall.lmp", variables, {n: out / n for n in names},
-                   out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
+                   out / "log.lammps", inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks,
+                   driver=cfg["run"]["driver"])
     wall_s = time.perf_counter() - t0
     folder = results.Run.from_dir(out, cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"])
     return {"log": run.log_text, "wall_s": wall_s, "cell": folder.cell, "run": folder}

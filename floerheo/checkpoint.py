@@ -15,12 +15,15 @@ lets the deck resume from the restart: finished theta steps are kept, not comput
 again. A checkpoint made with other inputs (config values, decks, pack: ``key``) is
 discarded and the run starts afresh.
 
-What "the same" means, measured in tests/test_checkpoint.py (one rank): a run resumed
-from a restart at the end of a theta step continues bit for bit as the uninterrupted
-run (LAMMPS starts a new ``run`` there in both); one resumed from a wall-time restart
-within a step follows another trajectory from that step on (the restart's new run
-recomputes the dashpot forces with full-step velocities, and the chaos of the flow
-amplifies it), so its statistics agree within their statistical error only.
+What "the same" means, measured in tests/test_checkpoint.py (one rank): the finished theta
+steps are kept byte for byte; a run resumed from a restart at the end of a theta step
+starts as the uninterrupted run (LAMMPS starts a new ``run`` there in both: the first frame
+after it has the same contacts, the floes within 1 mm) but parts from it at round-off (the
+floes come back from the restart in another order, so forces are summed in another order),
+and one resumed from a wall-time restart within a step follows another trajectory from that
+step on (the restart's new run also recomputes the dashpot forces with full-step velocities);
+the chaos of the flow amplifies both, so the resumed steps' statistics agree within their
+statistical error only.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ import re
 import shutil
 from pathlib import Path
 
+from . import windows
 from .lammps_run import INPUTS_DIR, run_deck
 
 log = logging.getLogger("floerheo")
@@ -81,7 +85,8 @@ def _complete_lines(path: Path) -> list[str]:
 
 def trim_timeseries(path: Path, step: int) -> None:
     """Keep the header and the rows up to and including ``step`` (fix print wrote the row of
-    the restart's step before the restart; the resumed run does not write it again)."""
+    the restart's step before the restart; a resumed run starting on a sample step writes it
+    again at its set-up, and dumps.read_timeseries reads the repeat once)."""
     kept = []
     for line in _complete_lines(path):
         if not line.startswith("#") and int(line.split()[0]) > step:
@@ -126,6 +131,25 @@ def drop_repeated_headers(path: Path) -> None:
     path.write_text("".join(lines[:1] + [ln for ln in lines[1:] if ln != lines[0]]))
 
 
+def _theta_index_of(path: Path) -> int:
+    """k of a per-step output ``<kind>_<k>.<ext>``."""
+    return int(path.stem.rsplit("_", 1)[1])
+
+
+def current_theta_step(folder: Path, step: int) -> int:
+    """The theta step a wall run's restart at ``step`` is in (the next one when the restart ends a
+    step): from windows.txt (statistics-driven), else from the fixed step counts of cell.json and
+    the run's first step (checkpoint_state.txt). 0 for a run without either."""
+    if (folder / windows.WINDOWS_FILE).is_file():
+        return windows.resume_variables(folder)["resume_theta"]
+    try:
+        cell = json.loads((folder / "cell.json").read_text())
+        state = dict(line.split(maxsplit=1) for line in (folder / STATE).read_text().splitlines() if line.strip())
+        return (step - int(state["step_0"])) // (int(cell["n_spinup"]) + int(cell["n_window"]))
+    except (OSError, ValueError, KeyError):
+        return 0
+
+
 def resume_variables(folder: Path, run_key: str) -> dict:
     """Prepare ``folder`` for the next attempt; the deck variables that resume it (none for a
     fresh start, after which the folder is emptied)."""
@@ -140,10 +164,17 @@ def resume_variables(folder: Path, run_key: str) -> dict:
                 f.unlink()  # an older restart, or one cut short while written
         if (folder / "timeseries.txt").is_file():
             trim_timeseries(folder / "timeseries.txt", step)
+        if (folder / windows.WINDOWS_FILE).is_file():  # statistics-driven phases
+            windows.trim_windows(folder / windows.WINDOWS_FILE, step)
+        # The frames and records of the theta step the restart is in are cut back; those of the
+        # steps finished before it are complete (their last frame may fall on the restart's step).
+        current = current_theta_step(folder, step)
         for dump in folder.glob("*.dump"):
-            trim_dump(dump, step)
+            if _theta_index_of(dump) >= current:
+                trim_dump(dump, step)
         for record in [*folder.glob("insitu_*.txt"), *folder.glob("bins_*.txt")]:
-            trim_records(record, step)
+            if _theta_index_of(record) >= current:
+                trim_records(record, step)
         if (folder / "log.lammps").is_file():  # this attempt's log follows the earlier ones
             n = len(list(folder.glob("log.lammps.[0-9]*"))) + 1
             (folder / "log.lammps").rename(folder / f"log.lammps.{n}")

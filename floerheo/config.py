@@ -187,6 +187,16 @@ def _cross_checks(cfg: dict) -> list[str]:
     if "B" in cfg["sweep"]["version"] and cfg["ocean"]["drag_coefficient"] == 0:
         problems.append("ocean.drag_coefficient = 0 makes version B a copy of version A (duplicate rows): "
                         "give a drag coefficient above 0 or drop B from sweep.version")
+    st = cfg["stats"]
+    if st["mu_se_target"] is not None and cfg["run"]["driver"] != "mpi4py" and "wall" in shear_modes(cfg):
+        problems.append(f"stats.mu_se_target = {st['mu_se_target']:g} (statistics-driven windows) needs "
+                        f"run.driver: mpi4py (it decides inside LAMMPS's run), not {cfg['run']['driver']!r}")
+    if st["min_frames"] > cfg["output"]["frames_per_window"]:
+        problems.append(f"stats.min_frames = {st['min_frames']} must be <= output.frames_per_window = "
+                        f"{cfg['output']['frames_per_window']} (the frames of the longest window)")
+    if st["window_strain_min"] > st["window_strain_max"]:
+        problems.append(f"stats.window_strain_min = {st['window_strain_min']:g} must be <= "
+                        f"stats.window_strain_max = {st['window_strain_max']:g}")
     law_mode = cfg["fit"]["law_shear_mode"]
     if law_mode in ("lees_edwards", "wall") and law_mode not in shear_modes(cfg):
         problems.append(f"fit.law_shear_mode = {law_mode!r} names a shear mode this config does not run "

@@ -103,15 +103,16 @@ def module_closure(modules, exclude=()) -> list[str]:
 
 
 def deck_files(deck: Path) -> list[Path]:
-    """A deck and the include files it reads (``include ${inputs}/...``, also as a command of
-    an ``if``)."""
+    """A deck and the deck files it names as ``${inputs}/...lmp`` (includes, also as a command of
+    an ``if``, and the file the mpi4py driver runs next)."""
     files, todo = [], [deck]
     while todo:
         path = todo.pop()
         if path in files:
             continue
         files.append(path)
-        todo += [INPUTS_DIR / m for m in re.findall(r'(?:^\s*|")include\s+\$\{inputs\}/([^\s"]+)', path.read_text(), re.M)]
+        # Every deck file named from ${inputs}: includes, and files a driver runs next (driver_continue).
+        todo += [INPUTS_DIR / m for m in re.findall(r'\$\{inputs\}/([^\s"\']+\.lmp)', path.read_text())]
     return sorted(files)
 
 

@@ -83,11 +83,17 @@ _LE_KEYS = ("n_rates", "timeseries_per_window")
 
 def wall_counts(cell: dict) -> RunCounts:
     """Counts of the wall-driven deck (inputs/shear_wall.lmp): theta step k runs a spin-up of
-    n_spinup steps then a window of n_window steps, one after the other from step 0."""
+    n_spinup steps then a window of n_window steps, one after the other from step 0; with
+    statistics-driven windows, the windows of windows.txt (``cell["windows"]``, read_cell)."""
     n_spin, n_win = int(cell["n_spinup"]), int(cell["n_window"])
-    starts = [k * (n_spin + n_win) + n_spin for k in range(int(cell["n_theta"]))]
-    return RunCounts(frames=[outputs_in_run(s, n_win, int(cell["n_frame"])) for s in starts],
-                     window_samples=[new_samples(s, n_win, int(cell["n_timeseries"])) for s in starts])
+    if cell.get("stats_driven"):
+        spans = [(w["start_step"], w["end_step"] - w["start_step"]) for w in cell["windows"] if w["phase"] == 1]
+        if len(spans) != int(cell["n_theta"]):
+            raise TruncatedOutputError(Path("windows.txt"), f"holds {len(spans)} windows, the run has {cell['n_theta']}")
+    else:
+        spans = [(k * (n_spin + n_win) + n_spin, n_win) for k in range(int(cell["n_theta"]))]
+    return RunCounts(frames=[outputs_in_run(s, n, int(cell["n_frame"])) for s, n in spans],
+                     window_samples=[new_samples(s, n, int(cell["n_timeseries"])) for s, n in spans])
 
 
 def lees_edwards_counts(cell: dict) -> RunCounts:
@@ -109,6 +115,12 @@ def read_cell(path: str | Path) -> dict:
     missing = [k for k in keys if k not in cell]
     if missing:
         raise TruncatedOutputError(path, f"lacks {missing}")
+    if cell.get("stats_driven"):  # the phases as they ended (floerheo/windows.py)
+        from . import windows
+        found = path.parent / windows.WINDOWS_FILE
+        if not found.is_file():
+            raise TruncatedOutputError(found, "missing: a statistics-driven run writes its windows there")
+        cell["windows"] = windows.read_windows(found)
     return cell
 
 
@@ -268,9 +280,25 @@ def read_timeseries(path: str | Path, window_samples: Sequence[int] | None = Non
     for name in ("step", "theta_index", "rate_index", "phase"):
         if name in ts.columns:
             ts[name] = ts[name].astype(int)
+    ts = _drop_repeated_samples(ts)
     if window_samples is not None:
         _check_windows(path, ts, window_samples)
     return ts
+
+
+def _drop_repeated_samples(ts: pd.DataFrame) -> pd.DataFrame:
+    """Without the rows that repeat the step of the row before them in the same theta step or
+    rate and phase. `fix print` prints at the set-up of every `run` that starts on one of its
+    output steps: a run cut into chunks (a wall-time checkpoint, a resume from one) starting on
+    a sample step writes that sample twice, the second time with forces re-evaluated at set-up.
+    The first is the sample an uncut run writes; the window's own set-up row (phase 0 -> 1) stays
+    (see _check_windows)."""
+    if "step" not in ts.columns or "phase" not in ts.columns or len(ts) < 2:
+        return ts
+    idx = _window_index_column(ts)
+    same = ["step", idx, "phase"] if idx in ts.columns else ["step", "phase"]
+    repeated = (ts[same].to_numpy()[1:] == ts[same].to_numpy()[:-1]).all(axis=1)
+    return ts[~np.concatenate([[False], repeated])].reset_index(drop=True)
 
 
 def _check_windows(path: Path, ts: pd.DataFrame, window_samples: Sequence[int]) -> None:

@@ -6,8 +6,10 @@ the same command line as the wheel's ``lmp`` (``lammps_run.command(..., driver="
 builds it). Every rank holds a ``lammps.lammps(comm=MPI.COMM_WORLD)`` and reads the deck,
 so Python on each rank sees the same LAMMPS state between commands: the place where a
 driver can take decisions between chunks of a run (every rank the same, from values
-LAMMPS reduces over the ranks). Today it runs the deck as ``lmp`` would and gives the
-same results (tests/test_lammps_run.py).
+LAMMPS reduces over the ranks). It runs a deck as ``lmp`` would and gives the same results
+(tests/test_lammps_run.py). A deck that leaves the string variable ``driver_continue`` naming a
+file has more to run with decisions inside its runs: the driver sets the callback of its
+``fix window_stats external`` (statistics-driven windows, floerheo/windows.py) and runs that file.
 
 mpi4py is imported first: it loads the MPICH library of the ``mpich`` wheel, which
 ``liblammps.so`` then finds loaded (the ``lmp`` wrapper puts it on LD_LIBRARY_PATH
@@ -29,6 +31,22 @@ def _deck_and_args(argv: list[str]) -> tuple[str, list[str]]:
     raise SystemExit("floerheo.lammps_mpi: give the deck with -in FILE")
 
 
+def _set_window_stats(lmp, comm) -> None:
+    """The statistics-driven windows' callback, with the rules the deck was given."""
+    import os
+
+    from floerheo import windows
+
+    def var(name):
+        return float(lmp.extract_variable(name))
+
+    rules = windows.Rules(var("mu_se_target"), var("spinup_strain"), var("window_strain_min"),
+                          var("window_strain_max"), int(var("min_frames")), var("spinup_time"), var("window_time"))
+    callback = windows.WindowStats(lmp, comm, os.getcwd(), rules)
+    lmp.set_fix_external_callback("window_stats", callback)
+    lmp._floerheo_window_stats = callback  # kept alive as long as LAMMPS may call it
+
+
 def main(argv: list[str] | None = None) -> int:
     deck, args = _deck_and_args(list(sys.argv[1:] if argv is None else argv))
     from mpi4py import MPI
@@ -40,6 +58,10 @@ def main(argv: list[str] | None = None) -> int:
     lmp = lammps(cmdargs=args, comm=comm)
     try:
         lmp.file(deck)
+        follow_on = lmp.extract_variable("driver_continue") if lmp.has_id("variable", "driver_continue") else None
+        if follow_on:
+            _set_window_stats(lmp, comm)
+            lmp.file(follow_on)
     except Exception as exc:  # a LAMMPS error (logged by LAMMPS), on one rank or all
         print(f"floerheo.lammps_mpi: rank {comm.Get_rank()}: {exc}", file=sys.stderr)
         sys.stderr.flush()

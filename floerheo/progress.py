@@ -37,6 +37,19 @@ def _format_s(seconds: float) -> str:
     return f"{h}:{rest // 60:02d}:{rest % 60:02d}"
 
 
+def _window_state(folder: Path) -> str:
+    """The statistics-driven windows' latest decision (floerheo/windows.py): phase, strain, the
+    standard error of mu against its target."""
+    try:
+        state = json.loads((folder / "window_state.txt").read_text())
+    except (OSError, ValueError):
+        return ""
+    text = f", {'window' if state['phase'] else 'spin-up'} strain {state['strain']:.3g}"
+    if state.get("mu_se") is not None:
+        text += f", se(mu) {state['mu_se']:.3g} (target {state['mu_se_target']:g})"
+    return text
+
+
 class Reporter:
     """``Reporter(label)(folder)`` logs one progress line of the run in ``folder``; ``label``
     names the deck's steps as its log lines do (``theta step``, ``rate step``)."""
@@ -64,11 +77,13 @@ class Reporter:
         if self.first_step is None:
             self.first_step = step
         if "n_spinup" in cell and "n_window" in cell:
-            total = n * (cell["n_spinup"] + cell["n_window"])
-            text += f" of {total} ({100.0 * step / total:.1f} %)"
+            # Statistics-driven phases end early: the total is the longest the run can be.
+            total = n * (cell["n_spinup_max"] if cell.get("stats_driven") else cell["n_spinup"]) + n * cell["n_window"]
+            text += f" of {'at most ' if cell.get('stats_driven') else ''}{total} ({100.0 * step / total:.1f} %)"
             rate = (step - self.first_step) / elapsed if elapsed > 0 else 0.0
             if rate > 0:
-                text += f", ETA {_format_s((total - step) / rate)}"
+                text += f", ETA {'at most ' if cell.get('stats_driven') else ''}{_format_s((total - step) / rate)}"
+        text += _window_state(folder)
         return text + f", elapsed {_format_s(elapsed)}"
 
     def __call__(self, folder: Path) -> None:

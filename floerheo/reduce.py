@@ -285,6 +285,23 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
     return row
 
 
+def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
+    """How theta step ``theta_index`` was cut: why its spin-up and window ended (windows.py's
+    reasons, ``fixed`` for fixed windows), the spin-up's duration [s] and boundary strain, the
+    window's block standard error of mu when it ended (statistics-driven), and ``creep``: the
+    spin-up's strain rate would not shear the layer stats.spinup_strain within shear.spinup_s +
+    shear.window_s (windows.spinup_decision's creep test, applied to fixed windows at their end)."""
+    from . import windows
+    strain = windows.boundary_strain(spinup.time_s, spinup.v_top_m_s, spinup.L_x2_m)
+    if cell.get("stats_driven"):
+        out = windows.window_columns(cell["windows"], theta_index)
+        spin = next(w for w in cell["windows"] if w["theta_index"] == theta_index and w["phase"] == 0)
+        return {**out, "spinup_s": (spin["end_step"] - spin["start_step"]) * cell["dt_s"]}
+    rules = windows.Rules.from_config(cfg)
+    return {"spinup_end_reason": "fixed", "spinup_strain": strain, "window_end_reason": "fixed",
+            "window_end_mu_se": np.nan, "creep": windows.creeps(strain, rules.spinup_s, rules)}
+
+
 def layer_thickness_m(L_x2_m, cell: dict):
     """Height of the sheared layer: frozen line to the top body's lower line, which moves
     with the top body (L_x2 - L_x2_0 is its displacement) [m]."""
@@ -358,7 +375,8 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = 
         row = {"theta_index": k,
                **window_row(series, cstress, win, cell, cfg, lengths_of(fsd_info), radius_ratio_of(fsd_info)),
                "contact_stress_source": CONTACT_STRESS_SOURCES[stress_source],
-               "control_volume": CONTROL_VOLUME[stress_source != "stress/atom"]}
+               "control_volume": CONTROL_VOLUME[stress_source != "stress/atom"],
+               **run_length_columns(ts[(ts.theta_index == k) & (ts.phase == 0)], cell, cfg, k)}
         out.append(row)
         profile.insert(0, "theta_deg", row["theta_deg"])
         profile.insert(0, "theta_index", k)

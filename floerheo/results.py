@@ -60,13 +60,14 @@ NAMED_UNITS = {
         "sigma_t_22_over_p", "sigma_22_over_p", "inertial_number", "inertial_number_target",
         "inertial_number_truncated", "inertial_number_sample", "inertial_number_closed_form",
         "inertial_number_layer_rate", "inertial_number_boundary_rate", "floes_across_layer", "strain",
-        "strain_window", "x2_over_H", "n_samples", "v_top_n_effective", "bin_index", "window", "id", "type",
+        "strain_window", "spinup_strain", "window_end_mu_se", "x2_over_H", "n_samples", "v_top_n_effective", "bin_index", "window", "id", "type",
         "phi_max", "drag_share")},
 }
 # The rows' yes/no flags (rheology.csv); unusable_reason says why a row is not usable.
 FLAGS = ("quasi_static", "steady", "pressure_held", "phi_valid", "enough_floes", "homogeneous_shear", "usable")
 # Text columns: the run group and how a row was made.
-TEXT_COLUMNS = ("shear_mode", "version", "unusable_reason", "steady_reason", "inertial_length_definition",
+TEXT_COLUMNS = ("shear_mode", "version", "unusable_reason", "steady_reason", "spinup_end_reason", "window_end_reason",
+                "inertial_length_definition",
                 "shear_rate_definition", "kinetic_stress_reference", "contact_stress_source", "control_volume")
 RUN_GROUP = ["shear_mode", "alpha", "beta", "pressure_target_Pa", "version"]
 FIT_FILES = {"mu": "mu_I_fit.json", "phi": "phi_I_fit.json"}

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import checkpoint, config, contact, progress
+from . import checkpoint, config, contact, progress, windows
 from .lammps_run import INPUTS_DIR
 
 
@@ -36,7 +36,13 @@ def shear_variables(cfg: dict, group: config.RunGroup, radii_m) -> dict:
         "cdw": oc["drag_coefficient"],
         "ocean_ux": oc["velocity_m_s"][0],
         "ocean_uy": oc["velocity_m_s"][1],
+        **(windows.Rules.from_config(cfg).deck_variables() if stats_driven(cfg) else {}),
     }
+
+
+def stats_driven(cfg: dict) -> bool:
+    """Whether the theta steps' spin-ups and windows end by the statistics (floerheo/windows.py)."""
+    return cfg["stats"]["mu_se_target"] is not None
 
 
 def output_names(cfg: dict) -> list[str]:
@@ -45,7 +51,8 @@ def output_names(cfg: dict) -> list[str]:
     n = len(config.theta_steps_deg(cfg))
     out = cfg["output"]
     dumps = [kind for kind, wanted in (("frames", out["floe_frames"]), ("contacts", out["contact_frames"])) if wanted]
-    return (["timeseries.txt", "cell.json"] + [f"{kind}_{k}.txt" for k in range(n) for kind in ("insitu", "bins")]
+    return (["timeseries.txt", "cell.json"] + ([windows.WINDOWS_FILE] if stats_driven(cfg) else [])
+            + [f"{kind}_{k}.txt" for k in range(n) for kind in ("insitu", "bins")]
             + [f"{kind}_{k}.dump" for k in range(n) for kind in dumps])
 
 
@@ -66,4 +73,5 @@ def run_shear(cfg: dict, group: config.RunGroup, floes_csv: str | Path, prepared
                    outputs={name: out_dir / name for name in output_names(cfg)}, log_path=log_path,
                    inputs={"prepared.data": prepared_data}, folder=checkpoint.folder_for(out_dir),
                    checkpoint_s=checkpoint_s, mpi_tasks=mpi_tasks, mpi=mpi,
-                   progress=progress.Reporter("theta step"), progress_s=progress.INTERVAL_S, driver=driver)
+                   progress=progress.Reporter("theta step"), progress_s=progress.INTERVAL_S, driver=driver,
+                   resume=windows.resume_variables if stats_driven(cfg) else None)

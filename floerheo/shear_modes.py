@@ -97,7 +97,7 @@ def _lees_edwards_protocol_s(cfg: dict, group, fsd_info: dict, steps: pd.DataFra
 WALL = ShearMode(
     name="wall", deck="shear_wall.lmp",
     # The deck sums the in-situ velocity moments in the reduction's profile bins.
-    config_keys=("shear", "output", "reduce.profile_bins"),
+    config_keys=("shear", "stats", "output", "reduce.profile_bins"),
     output_names=shear.output_names, run_modules=("shear",), reduce_modules=("reduce",),
     _run=_wall_run, _reduce=_wall_reduce, _protocol_s=_wall_protocol_s)
 

@@ -36,6 +36,9 @@ ACCEPTED = {
     ("*", "zero:default"): "zero is this field's default or its valid lower bound",
     ("fsd.d_max_m", "null"): "null is documented: no cap beyond d_max_box_fraction",
     ("numerics.stiffness_number", "null"): "null is documented: k_n = stiffness_scale E h",
+    ("stats.mu_se_target", "null"): "null is documented: fixed windows (the default)",
+    ("stats.window_strain_min", "zero"): "no least strain: a window may end on its standard error alone (after "
+                                         "stats.min_frames frames)",
     ("fsd.seed", "zero"): "0 is a valid random seed",
     ("fsd.seed", "huge_int"): "any non-negative integer seeds numpy's SeedSequence",
     ("floe.poisson_ratio", "zero"): "nu = 0 is a valid Poisson ratio (k_t = k_n)",
@@ -218,6 +221,8 @@ def _acceptance_reason(m: Mutation, raw: dict):
         return ACCEPTED[(field, "huge:lees_edwards")]
     if m.base == "lees_edwards" and field.startswith("shear."):
         return "shear.* (theta steps, wall layers) is only read in wall mode"
+    if m.base == "lees_edwards" and field.startswith("stats."):
+        return "stats.* (statistics-driven theta steps) is only read in wall mode"
     if m.base == "lees_edwards" and field in ("output.frames_per_window", "reduce.profile_bins"):
         return "only read in wall mode"
     return None

@@ -21,7 +21,7 @@ def test_prepare_sees_the_smallest_pressure_only(test_cfg):
 
 def test_stage_config_is_the_stage_part_only_with_sorted_keys(test_cfg):
     shear = dependencies.stage_config(test_cfg, "shear")
-    assert set(shear) == {"floe", "numerics", "ocean", "output", "reduce", "shear", "shear_mode"}
+    assert set(shear) == {"floe", "numerics", "ocean", "output", "reduce", "shear", "shear_mode", "stats"}
     assert shear["reduce"] == {"profile_bins": test_cfg["reduce"]["profile_bins"]}  # the in-situ bins
     assert list(shear) == sorted(shear) and list(shear["shear"]) == sorted(shear["shear"])
     reduce = dependencies.stage_config(test_cfg, "reduce")

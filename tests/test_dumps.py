@@ -6,6 +6,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
@@ -84,6 +85,25 @@ def test_timeseries_rows_and_values():
     row = ts[ts.step == 374].iloc[0]  # "374 0.99924792 0 0 0 0.01209902322 -0.3672343873 87.47006532 ..."
     assert (row.time_s, row.v_top_m_s, row.L_x2_m, row.S_xy_Nm) == (0.99924792, 0.01209902322, 87.47006532,
                                                                     -481006.3291)
+
+
+def test_a_sample_written_twice_at_a_chunk_boundary_is_read_once(tmp_path):
+    """fix print prints again at the set-up of a run that starts on a sample step (a wall-time
+    checkpoint's chunk, a resume from one): the repeat, whose forces were re-evaluated at set-up,
+    is dropped and the first kept; a repeat across the spin-up / window boundary stays."""
+    path = _copy("wall", tmp_path) / "timeseries.txt"
+    lines = path.read_text().splitlines(keepends=True)
+    window_1 = [i for i, ln in enumerate(lines) if not ln.startswith("#") and ln.split()[2:4] == ["1", "1"]]
+    repeat = lines[window_1[5]].split()
+    repeat[-1] = "-1.0"  # the set-up's re-evaluated stress
+    path.write_text("".join(lines[:window_1[5] + 1] + [" ".join(repeat) + "\n"] + lines[window_1[5] + 1:]))
+    ref = dumps.read_timeseries(DATA / "wall" / "timeseries.txt", window_samples=[20, 20])
+    pd.testing.assert_frame_equal(dumps.read_timeseries(path, window_samples=[20, 20]), ref)
+    # The window's set-up row repeating the spin-up's last step (phase 0 -> 1) is kept.
+    setup = lines[window_1[0] - 1].split()
+    setup[3] = "1"
+    path.write_text("".join(lines[:window_1[0]] + [" ".join(setup) + "\n"] + lines[window_1[0]:]))
+    assert len(dumps.read_timeseries(path, window_samples=[20, 20])) == len(ref) + 1
 
 
 def test_lees_edwards_counts_profiles_and_timeseries():

@@ -30,3 +30,17 @@ def test_a_running_shear_job_reports_its_step_time_and_eta(tmp_path, test_cfg, p
         assert abs(float(m.group(2)) - int(m.group(3)) * cell["dt_s"]) <= 5e-6 * float(m.group(2)) + 1e-12  # 6 digits
         assert abs(float(m.group(4)) - 100 * int(m.group(3)) / total) < 0.06
     assert any(m.group(5) for m in found[1:])  # an ETA once a rate is measured
+
+
+def test_a_statistics_driven_job_reports_its_strain_and_the_standard_error_of_mu(tmp_path):
+    """The line of a statistics-driven run (floerheo/windows.py): its total is an upper bound,
+    and the latest decision's strain and se(mu) against the target follow."""
+    (tmp_path / "cell.json").write_text(json.dumps({"n_theta": 2, "n_spinup": 95, "n_spinup_max": 100,
+                                                    "n_window": 400, "stats_driven": 1}))
+    (tmp_path / "log.lammps").write_text("floerheo: theta step 0: theta = 30 deg\n")
+    (tmp_path / "timeseries.txt").write_text("# step time_s\n250 2.5\n")
+    (tmp_path / "window_state.txt").write_text(json.dumps({"step": 250, "theta_index": 0, "phase": 1, "strain": 0.4321,
+                                                           "mu_se": 0.01234, "mu_se_target": 0.01}))
+    line = progress.Reporter("theta step").line(tmp_path)
+    assert line.startswith("theta step 1 of 2, simulated time 2.5 s, step 250 of at most 1000 (25.0 %)")
+    assert ", window strain 0.432, se(mu) 0.0123 (target 0.01), elapsed 0:00:00" in line

@@ -381,6 +381,8 @@ STEPS_COLUMNS = sorted("""theta_index theta_deg n_frames window_s v_top_mean v_t
     inertial_number_layer_rate inertial_number_boundary_rate sigma_22_over_p pressure_held phi_valid
     floes_across_layer enough_floes phi_max drag_share homogeneous_shear usable unusable_reason""".split())
 WALL_ONLY = sorted("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance".split())
+# How each theta step was cut (reduce.run_length_columns): reduce_run adds them to window_row's.
+RUN_LENGTH = sorted("spinup_end_reason spinup_strain window_end_reason window_end_mu_se creep".split())
 
 
 def test_window_row_has_the_steps_columns(cfg):
@@ -455,7 +457,7 @@ FSD_INFO = {"d_a_closed_form_m": 20.0, "d_a_truncated_m": 20.0, "d_a_sample_m": 
 def test_reduce_run_takes_each_theta_steps_window(cfg):
     steps, profiles = reduce.reduce_run(WALL, FSD_INFO, cfg, source="frames")
     ts = dumps.read_timeseries(WALL / "timeseries.txt")
-    assert sorted(steps) == sorted(STEPS_COLUMNS + WALL_ONLY)
+    assert sorted(steps) == sorted(STEPS_COLUMNS + WALL_ONLY + RUN_LENGTH)
     assert steps.theta_index.tolist() == [0, 1] and (steps.n_frames == 4).all()
     for k in (0, 1):
         win = ts[(ts.theta_index == k) & (ts.phase == 1)]
@@ -677,3 +679,14 @@ def test_top_body_steady_on_its_edges():
     assert at_rest["steady"] and at_rest["steady_reason"] == ""
     tilted = reduce.top_body_steady(v_top, 1.0, 100.0, 1.0, 50.0, 0.1)
     assert tilted["steady_reason"] == "momentum balance tau^t / tau_expected = 2"
+
+
+def test_fixed_windows_record_how_each_step_was_cut_and_whether_it_creeps(cfg):
+    """Fixed windows: reasons ``fixed``, the spin-up's boundary strain from the time series, and
+    the creep test of floerheo/windows.py applied at the spin-up's end."""
+    spinup = pd.DataFrame({"time_s": [0.0, 10.0, 20.0], "v_top_m_s": [0.01, 0.01, 0.01], "L_x2_m": [100.0] * 3})
+    out = reduce.run_length_columns(spinup, {}, cfg, 0)
+    assert out["spinup_end_reason"] == out["window_end_reason"] == "fixed" and np.isnan(out["window_end_mu_se"])
+    assert_allclose(out["spinup_strain"], 0.01 * 20.0 / 100.0, rtol=1e-12)
+    budget = cfg["shear"]["spinup_s"] + cfg["shear"]["window_s"]
+    assert out["creep"] == bool(out["spinup_strain"] / cfg["shear"]["spinup_s"] * budget < cfg["stats"]["spinup_strain"])

@@ -241,7 +241,23 @@ def main():
               "and the stiffness rule is a fixed stiffness number k_n/(p h): both dimensionless, so a level carries "
               "to other pressures and floe sizes.", "", "Raw data: `work/runs.csv` (not committed), `summary.csv`, "
               "`results.csv`; before: `before/`."]
+    lines += statistics_driven_section()
     write_markdown(HERE, lines)
+
+
+def statistics_driven_section() -> list[str]:
+    """The headline of statistics_driven.md (bench/accuracy/statistics_driven.py), when it was run."""
+    path = HERE / "statistics_driven.md"
+    if not path.is_file():
+        return []
+    text = path.read_text().splitlines()
+    headline = next((ln for ln in text if ln.startswith("**CPU saved")), None)
+    caveat = next((ln for ln in text if ln.startswith("Not yet at equal error")), "")
+    return ["", "## Statistics-driven windows", "",
+            "The `standard` level with windows that end once the block standard error of mu reaches the fixed "
+            "windows' median (`stats.mu_se_target`, floerheo/windows.py), against its fixed windows on the same "
+            "points and floe sets: " + (headline or "see the file") + " Per theta step, why each phase ended: "
+            "`statistics_driven.md` (`bench/accuracy/statistics_driven.py`).", "", caveat]
 
 
 def sci(v, e):

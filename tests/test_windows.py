@@ -1,0 +1,300 @@
+"""Statistics-driven spin-ups and windows (floerheo/windows.py): the rules on series with known
+answers, windows.txt and its resume, and real runs of the wall cell through the mpi4py driver
+(1 and 2 ranks) whose recorded decisions are recomputed from their own time series."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from numpy.testing import assert_allclose
+
+from floerheo import config, dumps, lammps_run, reduce, shear, windows
+from floerheo.config import ConfigError
+
+REPO = Path(__file__).resolve().parent.parent
+RULES = windows.Rules(mu_se_target=0.01, spinup_strain=0.5, window_strain_min=1.0, window_strain_max=10.0,
+                      min_frames=10, spinup_s=100.0, window_s=400.0)
+
+
+def _rows(n: int, v_top: float, L_x2: float = 100.0, dt: float = 1.0, mu=None, seed: int = 1) -> dict:
+    """A time series of n rows: constant V_top, and S_xy / S_yy giving ``mu`` (white noise of
+    se 0.1 / sqrt(n) about 0.4 when None)."""
+    rng = np.random.default_rng(seed)
+    mu = 0.4 + 0.1 * rng.standard_normal(n) if mu is None else np.asarray(mu, float)
+    S_yy = np.full(n, -1.0e6)
+    _, p = windows.mu_series(np.full(n, -1.0e6), S_yy, np.zeros(n))
+    # tau^c is linear in S_xy: find the S_xy that gives tau = mu p.
+    unit = windows.mu_series(np.full(1, -1.0e6), np.full(1, -1.0e6), np.ones(1))[0][0]
+    return {"step": np.arange(n, dtype=float), "time_s": dt * np.arange(n), "theta_index": np.zeros(n),
+            "phase": np.zeros(n), "v_top_m_s": np.full(n, v_top), "L_x2_m": np.full(n, L_x2),
+            "S_xx_Nm": np.full(n, -1.0e6), "S_yy_Nm": S_yy, "S_xy_Nm": mu * p / unit}
+
+
+def test_boundary_strain_of_a_constant_speed_is_v_t_over_L():
+    r = _rows(101, v_top=0.05, L_x2=100.0, dt=2.0)
+    assert_allclose(windows.boundary_strain(r["time_s"], r["v_top_m_s"], r["L_x2_m"]), 0.05 * 200.0 / 100.0, rtol=1e-12)
+
+
+def test_mu_of_the_synthetic_rows_is_the_one_asked_for():
+    r = _rows(5, 0.1, mu=[0.1, 0.2, 0.3, 0.4, 0.5])
+    tau, p = windows.mu_series(r["S_xx_Nm"], r["S_yy_Nm"], r["S_xy_Nm"])
+    assert_allclose(tau / p, [0.1, 0.2, 0.3, 0.4, 0.5], rtol=1e-12)
+
+
+def test_a_spinup_ends_drift_free_once_it_has_sheared_its_strain():
+    # 0.01 /s for 100 s: strain 0.99 > 0.5, stationary mu.
+    assert windows.spinup_decision(_rows(100, v_top=1.0), 99.0, RULES)[0] == 1
+    # the same flow before it has sheared 0.5 (0.3 so far) goes on
+    assert windows.spinup_decision(_rows(31, v_top=1.0), 30.0, RULES)[0] == windows.CONTINUE
+
+
+def test_a_spinup_whose_mu_still_drifts_goes_on():
+    drifting = np.linspace(0.2, 0.6, 100) + 0.005 * np.random.default_rng(2).standard_normal(100)
+    assert windows.spinup_decision(_rows(100, v_top=1.0, mu=drifting), 99.0, RULES)[0] == windows.CONTINUE
+
+
+def test_creep_is_a_rate_that_would_not_shear_the_spinup_strain_in_the_whole_budget():
+    # After a quarter of spinup_s (25 s): strain rate x 500 s against 0.5, i.e. 1e-3 /s at the limit.
+    slow, fast = _rows(26, v_top=0.099, dt=1.0), _rows(26, v_top=0.101, dt=1.0)  # 0.99e-3 and 1.01e-3 /s
+    assert windows.spinup_decision(slow, 25.0, RULES)[0] == 3
+    assert windows.spinup_decision(fast, 25.0, RULES)[0] == windows.CONTINUE
+    assert windows.spinup_decision(slow, 24.9, RULES)[0] == windows.CONTINUE  # before the test starts
+    assert windows.creeps(0.0099, 10.0, RULES) is False and windows.creeps(0.0099, 25.0, RULES) is True
+
+
+def test_window_ends_on_its_standard_error_only_after_its_least_strain_and_frames():
+    rows = _rows(4000, v_top=1.0, dt=0.1)  # se of mu ~ 0.1 / sqrt(4000) = 0.0016 < 0.01; strain 4
+    reason, strain, se = windows.window_decision(rows, frames=40, spinup_reason=1, rules=RULES)
+    assert reason == 1 and se <= 0.01 and strain >= 1.0
+    assert_allclose(se, 0.1 / np.sqrt(4000), rtol=0.15)  # white noise: the plain standard error
+    assert windows.window_decision(rows, frames=9, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    short = _rows(4000, v_top=0.2, dt=0.1)  # strain 0.8 < window_strain_min
+    assert windows.window_decision(short, frames=40, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    noise = 0.4 + 0.3 * np.random.default_rng(3).standard_normal(100)
+    noisy = _rows(100, v_top=20.0, dt=0.1, mu=noise)  # strain 2, se ~ 0.03 > 0.01: on to the strain cap
+    assert windows.window_decision(noisy, frames=40, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    capped = _rows(100, v_top=120.0, dt=0.1, mu=noise)  # strain 11.9 >= 10
+    assert windows.window_decision(capped, frames=40, spinup_reason=1, rules=RULES)[0] == 2
+    assert windows.window_decision(noisy, frames=10, spinup_reason=3, rules=RULES)[0] == 4  # after a creep
+
+
+def test_time_series_tail_reads_on_and_counts_a_repeated_step_once(tmp_path):
+    path = tmp_path / "timeseries.txt"
+    names = "# step time_s theta_index phase theta_deg v_top_m_s v_top_y_m_s L_x2_m ke_middle_J S_xx_Nm S_yy_Nm S_xy_Nm\n"
+    row = "{s} {t} {k} {ph} 0 0.1 0 100 1 -1 -1 {xy}\n"
+    path.write_text(names + "".join(row.format(s=s, t=s / 10, k=0, ph=0, xy=0.1) for s in range(0, 50, 10)))
+    tail = windows.TimeSeriesTail(path)
+    assert tail.phase_rows(0, 0, -1)["step"].tolist() == [0, 10, 20, 30, 40]
+    with open(path, "a") as f:  # the window starts at 40: its set-up row repeats step 40, then 50 twice
+        f.write(row.format(s=40, t=4, k=0, ph=1, xy=0.2) + row.format(s=50, t=5, k=0, ph=1, xy=0.3)
+                + row.format(s=50, t=5, k=0, ph=1, xy=-9.0) + "60 6 0 1")  # a line still being written
+    window = tail.phase_rows(0, 1, 40)
+    assert window["step"].tolist() == [50] and window["S_xy_Nm"].tolist() == [0.3]
+
+
+def test_windows_file_is_read_trimmed_at_a_restart_and_tells_where_to_resume(tmp_path):
+    path = tmp_path / windows.WINDOWS_FILE
+    path.write_text("# theta_index phase start_step end_step reason strain mu_se\n"
+                    "0 0 0 300 3 0.001 -1\n0 1 300 600 4 0.002 0.05\n1 0 600 900 1 0.6 -1\n")
+    rows = windows.read_windows(path)
+    assert [r["reason"] for r in rows] == ["creep", "creep", "drift_free"] and np.isnan(rows[0]["mu_se"])
+    assert windows.window_columns(rows, 0) == {"spinup_end_reason": "creep", "spinup_strain": 0.001,
+                                               "window_end_reason": "creep", "window_end_mu_se": 0.05, "creep": True}
+    assert windows.resume_variables(tmp_path) == {"resume_theta": 1, "resume_phase": 1, "resume_phase_start": 900,
+                                                  "resume_spinup_reason": 1}
+    windows.trim_windows(path, 899)  # a restart inside theta step 1's spin-up
+    assert windows.resume_variables(tmp_path) == {"resume_theta": 1, "resume_phase": 0, "resume_phase_start": 600,
+                                                  "resume_spinup_reason": 0}
+    windows.trim_windows(path, 299)
+    assert windows.resume_variables(tmp_path)["resume_phase_start"] == -1  # from the start
+
+
+def test_statistics_driven_windows_need_the_mpi4py_driver_and_an_ordered_strain_range():
+    raw = yaml.safe_load((REPO / ".test" / "config.yaml").read_text())
+    raw["stats"] = {"mu_se_target": 0.02}
+    with pytest.raises(ConfigError, match=r"stats.mu_se_target = 0.02 .* needs run.driver: mpi4py"):
+        config.validate(raw)
+    raw.setdefault("run", {})["driver"] = "mpi4py"
+    raw["stats"].update(window_strain_min=3.0, window_strain_max=2.0)
+    with pytest.raises(ConfigError, match="stats.window_strain_min = 3 must be <= stats.window_strain_max = 2"):
+        config.validate(raw)
+    raw["stats"] = {"mu_se_target": 0}
+    with pytest.raises(ConfigError, match="stats.mu_se_target"):
+        config.validate(raw)
+
+
+# --- real runs -----------------------------------------------------------------------------------
+
+def _stats_config(target: float) -> dict:
+    """The test config on a flowing cell (theta 30 and 40 deg) with statistics-driven windows."""
+    raw = yaml.safe_load((REPO / ".test" / "config.yaml").read_text())
+    raw.setdefault("run", {})["driver"] = "mpi4py"
+    raw["stats"] = {"mu_se_target": target, "spinup_strain": 0.2, "window_strain_min": 0.3}
+    raw["shear"].update(theta_start_deg=30, theta_stop_deg=40, theta_step_deg=10, spinup_s=40, window_s=200)
+    raw["output"].update(frames_per_window=40, timeseries_per_window=160)
+    return config.validate(raw)
+
+
+@pytest.fixture(scope="module")
+def stats_runs(tmp_path_factory, prepared_pack):
+    """The same statistics-driven run on 1 and on 2 ranks, and the fixed-window run of its config."""
+    cfg = _stats_config(0.04)
+    group = config.RunGroup(1.5, 10.0, 6000.0, "A")
+    out = {}
+    for name, ranks, c in (("one", 1, cfg), ("two", 2, cfg),
+                           ("fixed", 1, config.validate({**yaml.safe_load((REPO / ".test" / "config.yaml").read_text()),
+                                                          "shear": cfg["shear"], "output": cfg["output"]}))):
+        d = tmp_path_factory.mktemp(f"stats_{name}")
+        shear.run_shear(c, group, prepared_pack / "floes.csv", prepared_pack / "prepared.data", d, d / "log.lammps",
+                        mpi_tasks=ranks)
+        out[name] = d
+    return cfg, out
+
+
+def test_each_recorded_decision_follows_from_the_run_s_own_time_series(stats_runs, prepared_pack):
+    cfg, runs = stats_runs
+    rules = windows.Rules.from_config(cfg)
+    cell = dumps.read_cell(runs["one"] / "cell.json")
+    ts = dumps.read_timeseries(runs["one"] / "timeseries.txt", dumps.wall_counts(cell).window_samples)
+    phases = cell["windows"]
+    assert [(w["theta_index"], w["phase"]) for w in phases] == [(0, 0), (0, 1), (1, 0), (1, 1)]
+    n_frame = cell["n_frame"]
+    for w in phases:
+        assert w["start_step"] % n_frame == 0 and w["end_step"] % n_frame == 0  # phases on frame steps
+        longest = cell["n_spinup_max"] if w["phase"] == 0 else cell["n_window"]
+        assert 0 < w["end_step"] - w["start_step"] <= longest
+        sel = ts[(ts.theta_index == w["theta_index"]) & (ts.phase == w["phase"]) & (ts.step > w["start_step"])
+                 & (ts.step <= w["end_step"])]
+        # The rows the callback saw at its last check: those written before the end step.
+        seen = sel[sel.step < w["end_step"]]
+        rows = {c: seen[c].to_numpy() for c in windows._COLUMNS}
+        strain = windows.boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
+        assert_allclose(w["strain"], strain, rtol=1e-6)
+        if w["phase"] == 1:
+            se = windows.mu_standard_error(rows["S_xx_Nm"], rows["S_yy_Nm"], rows["S_xy_Nm"])
+            assert_allclose(w["mu_se"], se, rtol=1e-6)
+            if w["reason"] == "se_target":
+                assert se <= rules.mu_se_target and strain >= rules.window_strain_min
+                assert w["end_step"] - w["start_step"] < cell["n_window"]  # it ended early
+    # At least one window ended on its standard error before its longest (this cell flows).
+    assert any(w["reason"] == "se_target" for w in phases)
+    steps, _ = reduce.reduce_run(runs["one"], json.loads((prepared_pack / "fsd.json").read_text()), cfg, "A")
+    assert steps.window_end_reason.tolist() == [w["reason"] for w in phases if w["phase"] == 1]
+    assert steps.spinup_end_reason.tolist() == [w["reason"] for w in phases if w["phase"] == 0]
+    assert_allclose(steps.spinup_s, [(w["end_step"] - w["start_step"]) * cell["dt_s"] for w in phases
+                                     if w["phase"] == 0], rtol=1e-12)
+    assert dumps.check_run_dir(runs["one"]).frames == [
+        dumps.outputs_in_run(w["start_step"], w["end_step"] - w["start_step"], n_frame) for w in phases if w["phase"]]
+
+
+def test_statistics_driven_run_is_shorter_than_fixed_windows_and_agrees_with_them(stats_runs, prepared_pack):
+    cfg, runs = stats_runs
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    stats, _ = reduce.reduce_run(runs["one"], info, cfg, "A")
+    fixed, _ = reduce.reduce_run(runs["fixed"], info, config.validate(
+        {**yaml.safe_load((REPO / ".test" / "config.yaml").read_text()), "shear": cfg["shear"], "output": cfg["output"]}),
+        "A")
+    steps_stats = sum(w["end_step"] - w["start_step"] for w in dumps.read_cell(runs["one"] / "cell.json")["windows"])
+    steps_fixed = dumps.read_cell(runs["fixed"] / "cell.json")
+    assert steps_stats < 2 * (steps_fixed["n_spinup"] + steps_fixed["n_window"])
+    assert fixed.window_end_reason.tolist() == ["fixed", "fixed"]
+    # The same theta steps, the same law: mu within 3 combined standard errors.
+    z = (stats.mu - fixed.mu) / np.hypot(stats.mu_se, fixed.mu_se)
+    assert (np.abs(z) < 3).all(), z.tolist()
+
+
+def test_two_ranks_take_the_same_decisions_and_give_the_same_statistics(stats_runs, prepared_pack):
+    """Every rank sets the same phase_done from rank 0's broadcast decision: a rank deciding
+    otherwise would leave the other waiting in its run (the run would not finish). The ranks'
+    trajectories part (the flow is chaotic), so the statistics agree within their errors."""
+    cfg, runs = stats_runs
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    one, _ = reduce.reduce_run(runs["one"], info, cfg, "A")
+    two, _ = reduce.reduce_run(runs["two"], info, cfg, "A")
+    assert "MPI tasks" in (runs["two"] / "log.lammps").read_text() and \
+        "with 2 MPI tasks" in (runs["two"] / "log.lammps").read_text()
+    z = (one.mu - two.mu) / np.hypot(one.mu_se, two.mu_se)
+    assert (np.abs(z) < 3).all(), z.tolist()
+    # theta step 0's spin-up ends on its time cap on both (it has not sheared 0.2 in 40 s)
+    assert one.spinup_end_reason[0] == two.spinup_end_reason[0]
+
+
+def test_lmp_by_hand_with_statistics_driven_windows_says_what_runs_next(tmp_path, prepared_pack):
+    """`lmp -in shear_wall.lmp` with stats_driven 1 stops after the set-up and names the file the
+    mpi4py driver runs: by hand, the deck runs fixed windows (stats_driven 0)."""
+    cfg = _stats_config(0.04)
+    radii = __import__("pandas").read_csv(prepared_pack / "floes.csv").r_m.to_numpy()
+    variables = {**shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), radii),
+                 "data_in": str(prepared_pack / "prepared.data"), "inputs": str(lammps_run.INPUTS_DIR)}
+    cmd = lammps_run.command(lammps_run.INPUTS_DIR / "shear_wall.lmp", variables)
+    subprocess.run(cmd, cwd=tmp_path, check=True, timeout=120)
+    log = (tmp_path / "log.lammps").read_text()
+    assert "statistics-driven windows: the mpi4py driver runs" in log and "theta_steps_stats.lmp next" in log
+    assert "theta step 0" not in log.split("statistics-driven windows: the mpi4py")[1]
+
+
+_DRIVER = """
+import sys
+from pathlib import Path
+from floerheo import config, shear
+cfg = config.validate(config.read_yaml(sys.argv[1]))
+pack, out = Path(sys.argv[2]), Path(sys.argv[3])
+shear.run_shear(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), pack / "floes.csv", pack / "prepared.data",
+                out, out / "log.lammps", checkpoint_s=0)
+"""
+
+
+def test_a_run_killed_in_a_window_resumes_where_windows_txt_ends(tmp_path, prepared_pack):
+    """kill -9 after theta step 0 (its restart written) and rerun: the resumed run goes on from
+    that restart with the phases windows.txt records; theta step 0 is kept byte for byte, theta
+    step 1 is run again from the restart (its trajectory parts from the uninterrupted run's at
+    round-off, tests/test_checkpoint.py) and agrees within its statistical error."""
+    import os
+    import signal
+    import time
+
+    from floerheo import checkpoint
+
+    raw = yaml.safe_load((REPO / ".test" / "config.yaml").read_text())
+    cfg = _stats_config(0.04)
+    raw.update(run={**raw.get("run", {}), "driver": "mpi4py"}, stats=cfg["stats"], shear=cfg["shear"],
+               output=cfg["output"])
+    config_file = tmp_path / "stats.yaml"
+    config_file.write_text(yaml.safe_dump(raw))
+    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+
+    def start(out):
+        return subprocess.Popen([sys.executable, "-c", _DRIVER, str(config_file), str(prepared_pack), str(out)],
+                                env=env, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True)
+
+    reference, out = tmp_path / "reference", tmp_path / "run"
+    ref = start(reference)
+    assert ref.wait(timeout=300) == 0, ref.communicate()[0][-3000:]
+    proc = start(out)
+    folder = checkpoint.folder_for(out)
+    deadline = time.monotonic() + 120
+    while not (folder.is_dir() and checkpoint.latest(folder)):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()[0][-3000:]
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    step = checkpoint.latest(folder)[1]
+    rerun = start(out)
+    assert rerun.wait(timeout=300) == 0, rerun.communicate()[0][-3000:]
+    assert f"read_restart checkpoint-{step}.restart" in (out / "log.lammps").read_text()
+    kept, ref_rows = ((d / windows.WINDOWS_FILE).read_text().splitlines() for d in (out, reference))
+    assert kept[:3] == ref_rows[:3]  # header and theta step 0's spin-up and window
+    assert [r.split()[:2] for r in kept] == [r.split()[:2] for r in ref_rows]
+    ts, ref_ts = (dumps.read_timeseries(d / "timeseries.txt") for d in (out, reference))
+    in_0 = ts.theta_index == 0
+    assert ts[in_0].to_csv() == ref_ts[ref_ts.theta_index == 0].to_csv()
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    resumed, uninterrupted = (reduce.reduce_run(d, info, cfg, "A")[0] for d in (out, reference))
+    assert resumed.mu[0] == uninterrupted.mu[0]
+    z = (resumed.mu - uninterrupted.mu) / np.hypot(resumed.mu_se, uninterrupted.mu_se)
+    assert (np.abs(z) < 3).all(), z.tolist()
