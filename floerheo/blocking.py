@@ -108,3 +108,22 @@ def ratio_standard_error(num, den, min_blocks: int = 4) -> float:
     ratio = num.mean() / den.mean()
     return block_standard_error((num - ratio * den) / den.mean(), min_blocks)
 
+
+def drift_free(series) -> bool:
+    """No drift: the change of the series' mean between the window's two halves, measured as the
+    least-squares trend (slope x n/2 samples), is within twice its standard error.
+
+    The trend's error comes from the detrended residuals (their variance and integrated
+    autocorrelation time, mean_error): comparing the halves' own means instead would
+    let a drift inflate each half's error and hide itself."""
+    x = np.asarray(series, dtype=float)
+    x = x[np.isfinite(x)]
+    n = x.size
+    if n < 4:
+        return False  # too short to tell
+    t = np.arange(n) - (n - 1) / 2
+    slope, intercept = np.polyfit(t, x, 1)
+    resid = x - (slope * t + intercept)
+    # var(slope) = 2 tau_int var(resid) / sum(t^2); mean_error(resid).se^2 = 2 tau_int var(resid) / n.
+    se_slope = mean_error(resid).se * np.sqrt(n / np.sum(t**2))
+    return bool(abs(slope) <= 2 * se_slope) if np.isfinite(se_slope) else False

@@ -136,15 +136,15 @@ def _theta_index_of(path: Path) -> int:
     return int(path.stem.rsplit("_", 1)[1])
 
 
-def current_theta_step(folder: Path, step: int) -> int:
+def current_theta_step(folder: Path, step: int, state: dict) -> int:
     """The theta step a wall run's restart at ``step`` is in (the next one when the restart ends a
     step): from windows.txt (statistics-driven), else from the fixed step counts of cell.json and
-    the run's first step (checkpoint_state.txt). 0 for a run without either."""
+    the run's first step (``state``: checkpoint_state.txt). 0 for a run without either (a
+    Lees-Edwards run: its outputs are cut back whole)."""
     if (folder / windows.WINDOWS_FILE).is_file():
         return windows.resume_variables(folder)["resume_theta"]
     try:
         cell = json.loads((folder / "cell.json").read_text())
-        state = dict(line.split(maxsplit=1) for line in (folder / STATE).read_text().splitlines() if line.strip())
         return (step - int(state["step_0"])) // (int(cell["n_spinup"]) + int(cell["n_window"]))
     except (OSError, ValueError, KeyError):
         return 0
@@ -168,7 +168,9 @@ def resume_variables(folder: Path, run_key: str) -> dict:
             windows.trim_windows(folder / windows.WINDOWS_FILE, step)
         # The frames and records of the theta step the restart is in are cut back; those of the
         # steps finished before it are complete (their last frame may fall on the restart's step).
-        current = current_theta_step(folder, step)
+        state = dict(line.split(maxsplit=1) for line in (folder / STATE).read_text().splitlines()
+                     if line.strip() and not line.startswith("#"))
+        current = current_theta_step(folder, step, state)
         for dump in folder.glob("*.dump"):
             if _theta_index_of(dump) >= current:
                 trim_dump(dump, step)
@@ -178,8 +180,6 @@ def resume_variables(folder: Path, run_key: str) -> dict:
         if (folder / "log.lammps").is_file():  # this attempt's log follows the earlier ones
             n = len(list(folder.glob("log.lammps.[0-9]*"))) + 1
             (folder / "log.lammps").rename(folder / f"log.lammps.{n}")
-        state = dict(line.split(maxsplit=1) for line in (folder / STATE).read_text().splitlines()
-                     if line.strip() and not line.startswith("#"))
         log.info("resuming from %s (step %d) in %s", restart.name, step, folder)
         return {"restart_step": step, **{k: v.strip() for k, v in state.items()}}
     if folder.is_dir():

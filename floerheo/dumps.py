@@ -292,7 +292,7 @@ def _drop_repeated_samples(ts: pd.DataFrame) -> pd.DataFrame:
     output steps: a run cut into chunks (a wall-time checkpoint, a resume from one) starting on
     a sample step writes that sample twice, the second time with forces re-evaluated at set-up.
     The first is the sample an uncut run writes; the window's own set-up row (phase 0 -> 1) stays
-    (see _check_windows)."""
+    (see _check_windows). windows.TimeSeriesTail reads a running phase the same way."""
     if "step" not in ts.columns or "phase" not in ts.columns or len(ts) < 2:
         return ts
     idx = _window_index_column(ts)

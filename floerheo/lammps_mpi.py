@@ -37,11 +37,7 @@ def _set_window_stats(lmp, comm) -> None:
 
     from floerheo import windows
 
-    def var(name):
-        return float(lmp.extract_variable(name))
-
-    rules = windows.Rules(var("mu_se_target"), var("spinup_strain"), var("window_strain_min"),
-                          var("window_strain_max"), int(var("min_frames")), var("spinup_time"), var("window_time"))
+    rules = windows.Rules.from_deck(lmp.extract_variable)
     callback = windows.WindowStats(lmp, comm, os.getcwd(), rules)
     lmp.set_fix_external_callback("window_stats", callback)
     lmp._floerheo_window_stats = callback  # kept alive as long as LAMMPS may call it

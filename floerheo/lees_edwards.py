@@ -202,7 +202,7 @@ def reduce_run(shear_dir, fsd_info: dict, cfg: dict):
             "quasi_static": False,
             # Steady: no drift of mu, of the pressure, nor of the cell height the loop sets.
             **reduce.steady_columns([f"{name} drifts through the window" for name, x in
-                                     (("mu", mu_series), ("p^c", p), ("L_x2", w.L_x2_m)) if not reduce.drift_free(x)]),
+                                     (("mu", mu_series), ("p^c", p), ("L_x2", w.L_x2_m)) if not blocking.drift_free(x)]),
             "v_top_n_effective": np.nan,
             "kinetic_stress_reference": "imposed linear profile (compute temp/deform)",
             "control_volume": "the whole periodic cell",

@@ -14,6 +14,8 @@ import re
 import time
 from pathlib import Path
 
+from . import windows
+
 log = logging.getLogger("floerheo")
 
 INTERVAL_S = 60.0  # between progress lines of a running job [s of wall time]
@@ -78,7 +80,8 @@ class Reporter:
             self.first_step = step
         if "n_spinup" in cell and "n_window" in cell:
             # Statistics-driven phases end early: the total is the longest the run can be.
-            total = n * (cell["n_spinup_max"] if cell.get("stats_driven") else cell["n_spinup"]) + n * cell["n_window"]
+            spinup = windows.longest_spinup_steps(cell) if cell.get("stats_driven") else cell["n_spinup"]
+            total = n * (spinup + cell["n_window"])
             text += f" of {'at most ' if cell.get('stats_driven') else ''}{total} ({100.0 * step / total:.1f} %)"
             rate = (step - self.first_step) / elapsed if elapsed > 0 else 0.0
             if rate > 0:

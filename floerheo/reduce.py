@@ -85,26 +85,6 @@ def expected_shear_stress(pressure_Pa: float, theta_deg: float, drag_shear_Pa: f
     return float(pressure_Pa * np.tan(np.radians(theta_deg)) + drag_shear_Pa)
 
 
-def drift_free(series) -> bool:
-    """No drift: the change of the series' mean between the window's two halves, measured as the
-    least-squares trend (slope x n/2 samples), is within twice its standard error.
-
-    The trend's error comes from the detrended residuals (their variance and integrated
-    autocorrelation time, blocking.mean_error): comparing the halves' own means instead would
-    let a drift inflate each half's error and hide itself."""
-    x = np.asarray(series, dtype=float)
-    x = x[np.isfinite(x)]
-    n = x.size
-    if n < 4:
-        return False  # too short to tell
-    t = np.arange(n) - (n - 1) / 2
-    slope, intercept = np.polyfit(t, x, 1)
-    resid = x - (slope * t + intercept)
-    # var(slope) = 2 tau_int var(resid) / sum(t^2); mean_error(resid).se^2 = 2 tau_int var(resid) / n.
-    se_slope = blocking.mean_error(resid).se * np.sqrt(n / np.sum(t**2))
-    return bool(abs(slope) <= 2 * se_slope) if np.isfinite(se_slope) else False
-
-
 def momentum_balanced(tau_Pa: float, tau_se: float, tau_expected_Pa: float, tolerance: float) -> bool:
     """tau within ``tolerance`` of its steady-state value, sampling error (2 se) allowed on top:
     |tau - tau_expected| <= tolerance |tau_expected| + 2 se."""
@@ -127,7 +107,7 @@ def top_body_steady(v_top, theta_deg: float, tau_t_Pa: float, tau_se: float, tau
     failed = []
     if not n_eff >= blocking.MIN_EFFECTIVE_SAMPLES:
         failed.append(f"{n_eff:.3g} effective samples of V_top (fewer than {blocking.MIN_EFFECTIVE_SAMPLES:g})")
-    if not drift_free(v_top):
+    if not blocking.drift_free(v_top):
         failed.append("V_top drifts through the window")
     if theta_deg != 0 and not momentum_balanced(tau_t_Pa, tau_se, tau_expected_Pa, tolerance):
         failed.append(f"momentum balance tau^t / tau_expected = {tau_t_Pa / tau_expected_Pa:.3g}")
@@ -292,11 +272,11 @@ def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
     spin-up's strain rate would not shear the layer stats.spinup_strain within shear.spinup_s +
     shear.window_s (windows.spinup_decision's creep test, applied to fixed windows at their end)."""
     from . import windows
-    strain = windows.boundary_strain(spinup.time_s, spinup.v_top_m_s, spinup.L_x2_m)
     if cell.get("stats_driven"):
         out = windows.window_columns(cell["windows"], theta_index)
         spin = next(w for w in cell["windows"] if w["theta_index"] == theta_index and w["phase"] == 0)
         return {**out, "spinup_s": (spin["end_step"] - spin["start_step"]) * cell["dt_s"]}
+    strain = windows.boundary_strain(spinup.time_s, spinup.v_top_m_s, spinup.L_x2_m)
     rules = windows.Rules.from_config(cfg)
     return {"spinup_end_reason": "fixed", "spinup_strain": strain, "window_end_reason": "fixed",
             "window_end_mu_se": np.nan, "creep": windows.creeps(strain, rules.spinup_s, rules)}

@@ -9,7 +9,7 @@ integral of V_top / L_x2 dt (as gamma_dot of reduce.window_row).
 
 Spin-up ends (reason recorded in windows.txt and in the row):
   ``drift_free``  the layer has sheared ``stats.spinup_strain`` and mu over the spin-up's second
-                  half shows no drift (reduce.drift_free: trend within 2 standard errors);
+                  half shows no drift (blocking.drift_free: trend within 2 standard errors);
   ``creep``       after a quarter of shear.spinup_s the strain rate so far would not shear the
                   layer ``stats.spinup_strain`` within shear.spinup_s + shear.window_s: the step
                   creeps (its mu is set by theta, not by a flow);
@@ -35,15 +35,12 @@ rows it shares with the interrupted one.
 from __future__ import annotations
 
 import json
-import logging
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import blocking, reduce
-
-log = logging.getLogger("floerheo")
+from . import blocking
 
 SPINUP_REASONS = {1: "drift_free", 2: "time_max", 3: "creep"}
 WINDOW_REASONS = {1: "se_target", 2: "strain_max", 3: "time_max", 4: "creep"}
@@ -51,7 +48,6 @@ CONTINUE = 0
 CREEP_TEST_FRACTION = 0.25  # of shear.spinup_s: the creep test starts then
 WINDOWS_FILE = "windows.txt"
 STATE_FILE = "window_state.txt"  # the latest decision's numbers, for the progress lines
-_WINDOW_HEADER = "# theta_index phase start_step end_step reason strain mu_se"
 
 
 @dataclass
@@ -71,6 +67,14 @@ class Rules:
         return cls(st["mu_se_target"], st["spinup_strain"], st["window_strain_min"], st["window_strain_max"],
                    st["min_frames"], sh["spinup_s"], sh["window_s"])
 
+    @classmethod
+    def from_deck(cls, value) -> "Rules":
+        """The rules a deck was given (deck_variables; spinup_time and window_time are the deck's
+        shear.spinup_s and shear.window_s), from ``value(name)``: a deck variable's value."""
+        return cls(float(value("mu_se_target")), float(value("spinup_strain")), float(value("window_strain_min")),
+                   float(value("window_strain_max")), int(float(value("min_frames"))), float(value("spinup_time")),
+                   float(value("window_time")))
+
     def deck_variables(self) -> dict:
         return {"stats_driven": 1, "mu_se_target": self.mu_se_target, "spinup_strain": self.spinup_strain,
                 "window_strain_min": self.window_strain_min, "window_strain_max": self.window_strain_max,
@@ -84,9 +88,12 @@ def boundary_strain(time_s, v_top_m_s, L_x2_m) -> float:
 
 
 def mu_series(S_xx, S_yy, S_xy) -> tuple[np.ndarray, np.ndarray]:
-    """tau^c and p^c of the layer up to a common factor (area and thickness cancel in mu)."""
-    s = reduce.stress_from_layer_sums(S_xx, S_yy, S_xy, 1.0, 1.0)
-    return s.tau_c_Pa.to_numpy(), s.p_c_Pa.to_numpy()
+    """tau^c and p^c of the layer from its summed stress/atom S [N m], up to the common factor
+    1 / (area h) that cancels in mu: tau^c = S_xy, p^c = -(S_xx + S_yy) / 2, the sign convention of
+    reduce.stress_from_layer_sums (kept in step by tests/test_windows.py). This module runs inside
+    the shear run and imports no reduction module, so a change of the reduction reruns no run."""
+    S_xx, S_yy, S_xy = (np.asarray(S, float) for S in (S_xx, S_yy, S_xy))
+    return S_xy, -(S_xx + S_yy) / 2
 
 
 def mu_standard_error(S_xx, S_yy, S_xy) -> float:
@@ -101,7 +108,7 @@ def spinup_decision(rows: dict, elapsed_s: float, rules: Rules) -> tuple[int, fl
     n = len(rows["time_s"])
     if strain >= rules.spinup_strain and n >= 8:
         tau, p = mu_series(rows["S_xx_Nm"][n // 2:], rows["S_yy_Nm"][n // 2:], rows["S_xy_Nm"][n // 2:])
-        if reduce.drift_free(tau / p):
+        if blocking.drift_free(tau / p):
             return 1, strain
     if creeps(strain, elapsed_s, rules):
         return 3, strain
@@ -135,7 +142,8 @@ _COLUMNS = ("step", "time_s", "theta_index", "phase", "v_top_m_s", "L_x2_m", "S_
 
 
 class TimeSeriesTail:
-    """The rows of a growing timeseries.txt, read on from where the last call stopped."""
+    """The rows of the phase being run, read on from a growing timeseries.txt where the last call
+    stopped; the rows of earlier phases are let go (a run's phases only move forward)."""
 
     def __init__(self, path: Path):
         self.path, self.pos, self.names, self.rows = Path(path), 0, None, []
@@ -154,16 +162,14 @@ class TimeSeriesTail:
 
     def phase_rows(self, theta_index: int, phase: int, start_step: int) -> dict:
         """Columns of the rows of one phase, steps after ``start_step`` (its set-up row repeats
-        the step before it), a step written twice at a chunk's set-up counted once."""
+        the step before it), a sample written twice at a chunk's set-up read once
+        (dumps.read_timeseries does the same)."""
         self.read()
         col = {name: i for i, name in enumerate(self.names or [])}
-        picked, last = [], None
-        for r in self.rows:
-            if int(r[col["theta_index"]]) == theta_index and int(r[col["phase"]]) == phase \
-                    and r[col["step"]] > start_step and r[col["step"]] != last:
-                picked.append(r)
-                last = r[col["step"]]
-        a = np.array(picked, float).reshape(len(picked), len(col))
+        self.rows = [r for r in self.rows if int(r[col["theta_index"]]) == theta_index
+                     and int(r[col["phase"]]) == phase and r[col["step"]] > start_step]
+        a = np.array(self.rows, float).reshape(len(self.rows), len(col))
+        a = a[np.concatenate([[True], np.diff(a[:, col["step"]]) != 0])] if len(a) else a
         return {name: a[:, col[name]] for name in _COLUMNS}
 
 
@@ -231,6 +237,12 @@ def window_columns(windows: list[dict], theta_index: int) -> dict:
     win = next(w for w in windows if w["theta_index"] == theta_index and w["phase"] == 1)
     return {"spinup_end_reason": spin["reason"], "spinup_strain": spin["strain"],
             "window_end_reason": win["reason"], "window_end_mu_se": win["mu_se"], "creep": spin["reason"] == "creep"}
+
+
+def longest_spinup_steps(cell: dict) -> int:
+    """The steps of a statistics-driven spin-up at most: n_spinup rounded up to whole frame
+    intervals (the deck's n_spinup_max: every phase ends on a frame step)."""
+    return -(-int(cell["n_spinup"]) // int(cell["n_frame"])) * int(cell["n_frame"])
 
 
 def trim_windows(path: Path, step: int) -> None:

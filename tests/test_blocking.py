@@ -152,3 +152,51 @@ def test_defaults_are_four_blocks():
     lin = (num - num.mean() / den.mean() * den) / den.mean()
     assert_allclose(blocking.ratio_standard_error(num, den), blocking.block_standard_error(lin))
     assert_allclose(blocking.ratio_standard_error(num, den, 5), blocking.block_standard_error(lin, 5))
+
+
+# -- The drift test (blocking.drift_free): the steady-state test of reduce and the spin-up rule of windows --
+
+
+def test_drift_test_false_alarms_and_power():
+    """drift_free on AR(1) noise (a = 0.7, 64 samples): a stationary series is called drifting in
+    about 5 % of replicas (2 sigma; accepted 1-12 % over 400), and a trend of 3 noise standard
+    deviations over the window (11 effective samples) is caught in most (measured 81 %; > 70 %)."""
+    rng = np.random.default_rng(7)
+    n, a, reps = 64, 0.7, 400
+
+    def ar1():
+        e = rng.normal(size=n + 50)
+        x = np.zeros_like(e)
+        for k in range(1, e.size):
+            x[k] = a * x[k - 1] + e[k]
+        return x[50:] / np.sqrt(1 / (1 - a**2))   # unit variance
+
+    false_alarms = np.mean([not blocking.drift_free(ar1()) for _ in range(reps)])
+    caught = np.mean([not blocking.drift_free(ar1() + 3.0 * np.linspace(0, 1, n)) for _ in range(reps)])
+    assert 0.01 <= false_alarms <= 0.12, false_alarms
+    assert caught > 0.7, caught
+
+
+def test_drift_test_compares_the_halves_within_twice_their_errors():
+    """Halves of 12 correlated samples (the error's window depends on min_blocks = 4: 3 samples,
+    2 with min_blocks = 5); a step between the halves of 1.96 combined errors is no drift,
+    2.5 is."""
+    noise = np.tile([1.0, 1.0, 1.0, -1.0, -1.0, -1.0], 2)
+    err = np.hypot(blocking.block_standard_error(noise, 4), blocking.block_standard_error(noise, 4))
+    for jump, drift_free in ((1.96, True), (2.5, False)):
+        series = np.concatenate([noise, noise + jump * err])
+        assert blocking.drift_free(series) is drift_free
+    assert blocking.block_standard_error(noise, 4) != blocking.block_standard_error(noise, 5)
+
+
+def test_drift_test_on_its_edges():
+    """Four samples can be judged, three cannot (not drift-free, too short to tell); a trend of
+    0.998 of its allowance (twice its standard error from the blocked error of the residuals,
+    over the centred sample times) is no drift, 1.002 of it is."""
+    assert blocking.drift_free([10.0, 9.0, 9.0, 10.0]) and not blocking.drift_free([10.0, 9.0, 10.0])
+    n = 16
+    t = np.arange(n) - (n - 1) / 2
+    noise = np.tile([1.0, -1.0, -1.0, 1.0], 4)  # mean 0, no trend of its own
+    allowance = 2 * blocking.mean_error(noise).se * np.sqrt(n / np.sum(t**2))
+    assert blocking.drift_free(5.0 + noise + 0.998 * allowance * t)
+    assert not blocking.drift_free(5.0 + noise + 1.002 * allowance * t)

@@ -449,7 +449,7 @@ def test_a_drifting_friction_is_not_steady_though_its_stresses_are(tmp_path, tes
     window = (data[:, cols.index("rate_index")] == 0) & (data[:, cols.index("phase")] == 1)
     p = 6000.0 * (1 + 0.1 * ALT)
     tau = 0.3 * (1 + 0.02 * (np.arange(8) - 3.5) / 3.5) * p
-    assert reduce.drift_free(p) and reduce.drift_free(tau) and not reduce.drift_free(tau / p)
+    assert blocking.drift_free(p) and blocking.drift_free(tau) and not blocking.drift_free(tau / p)
     for col, value in (("P_xx_Nm", H_ICE * p), ("P_yy_Nm", H_ICE * p), ("P_xy_Nm", -H_ICE * tau)):
         data[window, cols.index(col)] = value
     # Rate 1: mu = 0.4 throughout, the pressure rising 2 % and the cell height 6 m through the window.

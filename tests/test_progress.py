@@ -35,7 +35,7 @@ def test_a_running_shear_job_reports_its_step_time_and_eta(tmp_path, test_cfg, p
 def test_a_statistics_driven_job_reports_its_strain_and_the_standard_error_of_mu(tmp_path):
     """The line of a statistics-driven run (floerheo/windows.py): its total is an upper bound,
     and the latest decision's strain and se(mu) against the target follow."""
-    (tmp_path / "cell.json").write_text(json.dumps({"n_theta": 2, "n_spinup": 95, "n_spinup_max": 100,
+    (tmp_path / "cell.json").write_text(json.dumps({"n_theta": 2, "n_spinup": 95, "n_frame": 20,
                                                     "n_window": 400, "stats_driven": 1}))
     (tmp_path / "log.lammps").write_text("floerheo: theta step 0: theta = 30 deg\n")
     (tmp_path / "timeseries.txt").write_text("# step time_s\n250 2.5\n")

@@ -220,7 +220,7 @@ def test_too_few_effective_samples_of_v_top_is_not_steady(cfg):
     passes them, but their integrated autocorrelation time (~43 samples) leaves ~4.6 effective
     samples, too few to call the window steady; the same values alternating are 400 effective ones."""
     slow = 2.0 + 0.05 * np.repeat([1.0, -1.0, -1.0, 1.0, 1.0], 80)
-    assert reduce.drift_free(slow)
+    assert blocking.drift_free(slow)
     r = row(cfg, v_top=slow)
     assert_allclose(r["v_top_n_effective"], blocking.mean_error(slow).n_effective)
     assert r["v_top_n_effective"] < blocking.MIN_EFFECTIVE_SAMPLES
@@ -267,26 +267,6 @@ def test_too_few_floes_across_the_layer(cfg):
     # 50 m / 20 m = 2.5
     r = reduce.window_row(series, series, win, CELL, cfg, {**LENGTHS, "truncated": 20.0}, RADIUS_RATIO)
     assert not r["enough_floes"] and not r["usable"] and r["unusable_reason"] == "too few floes across the layer"
-
-
-def test_drift_test_false_alarms_and_power():
-    """drift_free on AR(1) noise (a = 0.7, 64 samples): a stationary series is called drifting in
-    about 5 % of replicas (2 sigma; accepted 1-12 % over 400), and a trend of 3 noise standard
-    deviations over the window (11 effective samples) is caught in most (measured 81 %; > 70 %)."""
-    rng = np.random.default_rng(7)
-    n, a, reps = 64, 0.7, 400
-
-    def ar1():
-        e = rng.normal(size=n + 50)
-        x = np.zeros_like(e)
-        for k in range(1, e.size):
-            x[k] = a * x[k - 1] + e[k]
-        return x[50:] / np.sqrt(1 / (1 - a**2))   # unit variance
-
-    false_alarms = np.mean([not reduce.drift_free(ar1()) for _ in range(reps)])
-    caught = np.mean([not reduce.drift_free(ar1() + 3.0 * np.linspace(0, 1, n)) for _ in range(reps)])
-    assert 0.01 <= false_alarms <= 0.12, false_alarms
-    assert caught > 0.7, caught
 
 
 # -- Closed forms that single out each factor of the reduction (bench/mutation/README.md) --------
@@ -529,18 +509,6 @@ def test_no_forcing_has_no_momentum_balance(cfg):
     assert np.isnan(row(cfg, theta=0.0, tau=50 + 0 * PAIRS)["momentum_balance"])
 
 
-def test_drift_test_compares_the_halves_within_twice_their_errors():
-    """Halves of 12 correlated samples (the error's window depends on min_blocks = 4: 3 samples,
-    2 with min_blocks = 5); a step between the halves of 1.96 combined errors is no drift,
-    2.5 is."""
-    noise = np.tile([1.0, 1.0, 1.0, -1.0, -1.0, -1.0], 2)
-    err = np.hypot(blocking.block_standard_error(noise, 4), blocking.block_standard_error(noise, 4))
-    for jump, drift_free in ((1.96, True), (2.5, False)):
-        series = np.concatenate([noise, noise + jump * err])
-        assert reduce.drift_free(series) is drift_free
-    assert blocking.block_standard_error(noise, 4) != blocking.block_standard_error(noise, 5)
-
-
 def test_inertial_number_edges(cfg):
     lengths = {"truncated": 10.0, "sample": 9.0, "closed_form": 15.0}
     # A pressure below 1 Pa still gives an inertial number; none at zero pressure.
@@ -655,19 +623,6 @@ def test_reduce_run_with_contact_frames_uses_them(cfg):
     contacts_0 = dumps.read_contacts(WALL / "contacts_0.dump", counts.frames[0])
     series, _ = reduce.frame_series(frames, contacts_0, cell, cfg, cfg["reduce"]["profile_bins"])
     assert_allclose([steps.p_c_Pa[0], steps.tau_c_Pa[0]], [series.p_c_Pa.mean(), series.tau_c_Pa.mean()])
-
-
-def test_drift_test_on_its_edges():
-    """Four samples can be judged, three cannot (not drift-free, too short to tell); a trend of
-    0.998 of its allowance (twice its standard error from the blocked error of the residuals,
-    over the centred sample times) is no drift, 1.002 of it is."""
-    assert reduce.drift_free([10.0, 9.0, 9.0, 10.0]) and not reduce.drift_free([10.0, 9.0, 10.0])
-    n = 16
-    t = np.arange(n) - (n - 1) / 2
-    noise = np.tile([1.0, -1.0, -1.0, 1.0], 4)  # mean 0, no trend of its own
-    allowance = 2 * blocking.mean_error(noise).se * np.sqrt(n / np.sum(t**2))
-    assert reduce.drift_free(5.0 + noise + 0.998 * allowance * t)
-    assert not reduce.drift_free(5.0 + noise + 1.002 * allowance * t)
 
 
 def test_top_body_steady_on_its_edges():

@@ -45,6 +45,27 @@ def test_mu_of_the_synthetic_rows_is_the_one_asked_for():
     assert_allclose(tau / p, [0.1, 0.2, 0.3, 0.4, 0.5], rtol=1e-12)
 
 
+def test_mu_of_the_rule_is_the_reduction_s_contact_stress_ratio():
+    """windows.mu_series (inside the run, importing no reduction module) keeps the sign convention
+    of reduce.stress_from_layer_sums: the same tau^c / p^c for any area and thickness."""
+    rng = np.random.default_rng(5)
+    S_xx, S_yy, S_xy = -1e6 * rng.uniform(0.5, 1.5, (3, 50))
+    S_xy = S_xy * rng.choice([-1, 1], 50) * 0.3
+    tau, p = windows.mu_series(S_xx, S_yy, S_xy)
+    ref = reduce.stress_from_layer_sums(S_xx, S_yy, S_xy, 400.0 * 80.0, 1.0)
+    assert_allclose(tau / p, ref.tau_c_Pa / ref.p_c_Pa, rtol=1e-14)
+    assert (p > 0).all()
+
+
+def test_the_shear_run_s_code_holds_no_reduction_module(test_cfg):
+    """The decisions run inside the shear stage: a change of the reduction (reduce, dumps) must
+    rerun no simulation (floerheo/dependencies.py)."""
+    from floerheo import dependencies
+    names = {Path(f).name for f in dependencies.code_files(test_cfg, "shear")}
+    assert {"windows.py", "blocking.py", "theta_steps_stats.lmp", "stats_phase_reset.lmp"} <= names
+    assert not {"reduce.py", "dumps.py"} & names
+
+
 def test_a_spinup_ends_drift_free_once_it_has_sheared_its_strain():
     # 0.01 /s for 100 s: strain 0.99 > 0.5, stationary mu.
     assert windows.spinup_decision(_rows(100, v_top=1.0), 99.0, RULES)[0] == 1
@@ -162,10 +183,12 @@ def test_each_recorded_decision_follows_from_the_run_s_own_time_series(stats_run
     ts = dumps.read_timeseries(runs["one"] / "timeseries.txt", dumps.wall_counts(cell).window_samples)
     phases = cell["windows"]
     assert [(w["theta_index"], w["phase"]) for w in phases] == [(0, 0), (0, 1), (1, 0), (1, 1)]
+    # The longest spin-up the deck ran with is the one derived from cell.json.
+    assert f"spin-up of at most {windows.longest_spinup_steps(cell)} steps" in (runs["one"] / "log.lammps").read_text()
     n_frame = cell["n_frame"]
     for w in phases:
         assert w["start_step"] % n_frame == 0 and w["end_step"] % n_frame == 0  # phases on frame steps
-        longest = cell["n_spinup_max"] if w["phase"] == 0 else cell["n_window"]
+        longest = windows.longest_spinup_steps(cell) if w["phase"] == 0 else cell["n_window"]
         assert 0 < w["end_step"] - w["start_step"] <= longest
         sel = ts[(ts.theta_index == w["theta_index"]) & (ts.phase == w["phase"]) & (ts.step > w["start_step"])
                  & (ts.step <= w["end_step"])]

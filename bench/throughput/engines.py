@@ -82,7 +82,8 @@ PACKS = [
 # (text of the shipped deck, what the former deck had there); each text occurs once.
 FORMER_FORCING = [
     ("fix drive top addforce 0.0 0.0 0.0", "fix drive top addforce v_fx_floe v_fy_floe 0.0"),
-    ("  fix drive top addforce $(v_fx_floe:%.17g) $(v_fy_floe:%.17g) 0.0\n", ""),
+    ("  include ${inputs}/include/theta_step_forcing.lmp\n",  # its theta step without the per-step force
+     "  variable theta_index equal $(v_k-1)\n  variable theta equal $(v_theta_start+(v_k-1)*v_theta_step)\n"),
 ]
 FORMER_ENFORCE2D = [('if "${contact_pair} != floe2d" then "fix plane all enforce2d"', "fix plane all enforce2d")]
 FORMER_LAMMPS = FORMER_FORCING + FORMER_ENFORCE2D
