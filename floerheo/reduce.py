@@ -268,9 +268,10 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
 def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
     """How theta step ``theta_index`` was cut: why its spin-up and window ended (windows.py's
     reasons, ``fixed`` for fixed windows), the spin-up's duration [s] and boundary strain, the
-    window's block standard error of mu when it ended (statistics-driven), and ``creep``: the
+    window's block standard error of mu when it ended (statistics-driven), and ``no_flow``: the
     spin-up's strain rate would not shear the layer stats.spinup_strain within shear.spinup_s +
-    shear.window_s (windows.spinup_decision's creep test, applied to fixed windows at their end)."""
+    shear.window_s (windows.no_flow, applied to fixed windows at the spin-up's end; not the
+    quasi-static flag, which compares V_top's fluctuations with its mean)."""
     from . import windows
     if cell.get("stats_driven"):
         out = windows.window_columns(cell["windows"], theta_index)
@@ -279,7 +280,7 @@ def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
     strain = windows.boundary_strain(spinup.time_s, spinup.v_top_m_s, spinup.L_x2_m)
     rules = windows.Rules.from_config(cfg)
     return {"spinup_end_reason": "fixed", "spinup_strain": strain, "window_end_reason": "fixed",
-            "window_end_mu_se": np.nan, "creep": windows.creeps(strain, rules.spinup_s, rules)}
+            "window_end_mu_se": np.nan, "no_flow": windows.no_flow(strain, rules.spinup_s, rules)}
 
 
 def layer_thickness_m(L_x2_m, cell: dict):

@@ -10,16 +10,18 @@ integral of V_top / L_x2 dt (as gamma_dot of reduce.window_row).
 Spin-up ends (reason recorded in windows.txt and in the row):
   ``drift_free``  the layer has sheared ``stats.spinup_strain`` and mu over the spin-up's second
                   half shows no drift (blocking.drift_free: trend within 2 standard errors);
-  ``creep``       after a quarter of shear.spinup_s the strain rate so far would not shear the
+  ``no_flow``     after a quarter of shear.spinup_s the strain rate so far would not shear the
                   layer ``stats.spinup_strain`` within shear.spinup_s + shear.window_s: the step
-                  creeps (its mu is set by theta, not by a flow);
+                  does not flow (its mu is set by theta, not by a flow; not the same test as the
+                  row's ``quasi_static``, V_top's fluctuations beyond its mean);
   ``time_max``    shear.spinup_s has passed.
 Window ends, after at least ``stats.min_frames`` frames:
   ``se_target``   the block standard error of mu (blocking.ratio_standard_error of tau^c over
-                  p^c) is at most ``stats.mu_se_target`` and the window has sheared
+                  p^c, on the rows thinned to one per frame, the sampling of the row's own se)
+                  is at most ``stats.mu_se_target`` and the window has sheared
                   ``stats.window_strain_min``;
   ``strain_max``  the window has sheared ``stats.window_strain_max``;
-  ``creep``       the spin-up ended creeping: the window stops at its minimum;
+  ``no_flow``     the spin-up ended on no flow: the window stops at its minimum;
   ``time_max``    shear.window_s has passed.
 Windows bounded in strain give every pressure the same statistics per unit of strain.
 
@@ -42,10 +44,10 @@ import numpy as np
 
 from . import blocking
 
-SPINUP_REASONS = {1: "drift_free", 2: "time_max", 3: "creep"}
-WINDOW_REASONS = {1: "se_target", 2: "strain_max", 3: "time_max", 4: "creep"}
+SPINUP_REASONS = {1: "drift_free", 2: "time_max", 3: "no_flow"}
+WINDOW_REASONS = {1: "se_target", 2: "strain_max", 3: "time_max", 4: "no_flow"}
 CONTINUE = 0
-CREEP_TEST_FRACTION = 0.25  # of shear.spinup_s: the creep test starts then
+NO_FLOW_TEST_FRACTION = 0.25  # of shear.spinup_s: the no-flow test starts then
 WINDOWS_FILE = "windows.txt"
 STATE_FILE = "window_state.txt"  # the latest decision's numbers, for the progress lines
 
@@ -101,6 +103,16 @@ def mu_standard_error(S_xx, S_yy, S_xy) -> float:
     return float(blocking.ratio_standard_error(tau, p)) if tau.size >= 8 else np.inf
 
 
+def one_per_frame(rows: dict, frames: int) -> dict:
+    """The rows thinned to one per frame interval (the last of each), the sampling of the
+    reduction's in-situ frames whose se(mu) the row reports. Blocked on the dense time series
+    (about ten samples per frame) the se of mu came out 2-4 times below the frames' on the same
+    flowing windows (bench/accuracy/statistics_driven.md): the windows stopped early."""
+    n = len(rows["step"])
+    every = max(1, n // max(frames, 1))
+    return {name: col[every - 1::every] for name, col in rows.items()}
+
+
 def spinup_decision(rows: dict, elapsed_s: float, rules: Rules) -> tuple[int, float]:
     """(reason code or CONTINUE, strain so far) of a spin-up from its rows (arrays time_s,
     v_top_m_s, L_x2_m, S_xx_Nm, S_yy_Nm, S_xy_Nm)."""
@@ -110,26 +122,27 @@ def spinup_decision(rows: dict, elapsed_s: float, rules: Rules) -> tuple[int, fl
         tau, p = mu_series(rows["S_xx_Nm"][n // 2:], rows["S_yy_Nm"][n // 2:], rows["S_xy_Nm"][n // 2:])
         if blocking.drift_free(tau / p):
             return 1, strain
-    if creeps(strain, elapsed_s, rules):
+    if no_flow(strain, elapsed_s, rules):
         return 3, strain
     return CONTINUE, strain
 
 
-def creeps(strain: float, elapsed_s: float, rules: Rules) -> bool:
-    """The creep test: after a quarter of shear.spinup_s, the boundary strain rate so far would not
+def no_flow(strain: float, elapsed_s: float, rules: Rules) -> bool:
+    """The no-flow test: after a quarter of shear.spinup_s, the boundary strain rate so far would not
     shear the layer stats.spinup_strain within shear.spinup_s + shear.window_s."""
-    return bool(elapsed_s >= CREEP_TEST_FRACTION * rules.spinup_s and elapsed_s > 0
+    return bool(elapsed_s >= NO_FLOW_TEST_FRACTION * rules.spinup_s and elapsed_s > 0
                 and strain / elapsed_s * (rules.spinup_s + rules.window_s) < rules.spinup_strain)
 
 
 def window_decision(rows: dict, frames: int, spinup_reason: int, rules: Rules) -> tuple[int, float, float]:
     """(reason code or CONTINUE, strain so far, se of mu so far) of a window after ``frames``
-    frames."""
+    frames; the se from the rows thinned to one per frame (:func:`one_per_frame`)."""
     strain = boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
-    se = mu_standard_error(rows["S_xx_Nm"], rows["S_yy_Nm"], rows["S_xy_Nm"])
+    sampled = one_per_frame(rows, frames)
+    se = mu_standard_error(sampled["S_xx_Nm"], sampled["S_yy_Nm"], sampled["S_xy_Nm"])
     if frames < rules.min_frames:
         return CONTINUE, strain, se
-    if SPINUP_REASONS.get(spinup_reason) == "creep":
+    if SPINUP_REASONS.get(spinup_reason) == "no_flow":
         return 4, strain, se
     if strain >= rules.window_strain_max:
         return 2, strain, se
@@ -236,7 +249,7 @@ def window_columns(windows: list[dict], theta_index: int) -> dict:
     spin = next(w for w in windows if w["theta_index"] == theta_index and w["phase"] == 0)
     win = next(w for w in windows if w["theta_index"] == theta_index and w["phase"] == 1)
     return {"spinup_end_reason": spin["reason"], "spinup_strain": spin["strain"],
-            "window_end_reason": win["reason"], "window_end_mu_se": win["mu_se"], "creep": spin["reason"] == "creep"}
+            "window_end_reason": win["reason"], "window_end_mu_se": win["mu_se"], "no_flow": spin["reason"] == "no_flow"}
 
 
 def longest_spinup_steps(cell: dict) -> int:

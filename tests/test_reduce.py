@@ -362,7 +362,7 @@ STEPS_COLUMNS = sorted("""theta_index theta_deg n_frames window_s v_top_mean v_t
     floes_across_layer enough_floes phi_max drag_share homogeneous_shear usable unusable_reason""".split())
 WALL_ONLY = sorted("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance".split())
 # How each theta step was cut (reduce.run_length_columns): reduce_run adds them to window_row's.
-RUN_LENGTH = sorted("spinup_end_reason spinup_strain window_end_reason window_end_mu_se creep".split())
+RUN_LENGTH = sorted("spinup_end_reason spinup_strain window_end_reason window_end_mu_se no_flow".split())
 
 
 def test_window_row_has_the_steps_columns(cfg):
@@ -636,12 +636,12 @@ def test_top_body_steady_on_its_edges():
     assert tilted["steady_reason"] == "momentum balance tau^t / tau_expected = 2"
 
 
-def test_fixed_windows_record_how_each_step_was_cut_and_whether_it_creeps(cfg):
+def test_fixed_windows_record_how_each_step_was_cut_and_whether_it_flows(cfg):
     """Fixed windows: reasons ``fixed``, the spin-up's boundary strain from the time series, and
-    the creep test of floerheo/windows.py applied at the spin-up's end."""
+    the no-flow test of floerheo/windows.py applied at the spin-up's end."""
     spinup = pd.DataFrame({"time_s": [0.0, 10.0, 20.0], "v_top_m_s": [0.01, 0.01, 0.01], "L_x2_m": [100.0] * 3})
     out = reduce.run_length_columns(spinup, {}, cfg, 0)
     assert out["spinup_end_reason"] == out["window_end_reason"] == "fixed" and np.isnan(out["window_end_mu_se"])
     assert_allclose(out["spinup_strain"], 0.01 * 20.0 / 100.0, rtol=1e-12)
     budget = cfg["shear"]["spinup_s"] + cfg["shear"]["window_s"]
-    assert out["creep"] == bool(out["spinup_strain"] / cfg["shear"]["spinup_s"] * budget < cfg["stats"]["spinup_strain"])
+    assert out["no_flow"] == bool(out["spinup_strain"] / cfg["shear"]["spinup_s"] * budget < cfg["stats"]["spinup_strain"])

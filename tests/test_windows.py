@@ -78,29 +78,40 @@ def test_a_spinup_whose_mu_still_drifts_goes_on():
     assert windows.spinup_decision(_rows(100, v_top=1.0, mu=drifting), 99.0, RULES)[0] == windows.CONTINUE
 
 
-def test_creep_is_a_rate_that_would_not_shear_the_spinup_strain_in_the_whole_budget():
+def test_no_flow_is_a_rate_that_would_not_shear_the_spinup_strain_in_the_whole_budget():
     # After a quarter of spinup_s (25 s): strain rate x 500 s against 0.5, i.e. 1e-3 /s at the limit.
     slow, fast = _rows(26, v_top=0.099, dt=1.0), _rows(26, v_top=0.101, dt=1.0)  # 0.99e-3 and 1.01e-3 /s
     assert windows.spinup_decision(slow, 25.0, RULES)[0] == 3
     assert windows.spinup_decision(fast, 25.0, RULES)[0] == windows.CONTINUE
     assert windows.spinup_decision(slow, 24.9, RULES)[0] == windows.CONTINUE  # before the test starts
-    assert windows.creeps(0.0099, 10.0, RULES) is False and windows.creeps(0.0099, 25.0, RULES) is True
+    assert windows.no_flow(0.0099, 10.0, RULES) is False and windows.no_flow(0.0099, 25.0, RULES) is True
 
 
 def test_window_ends_on_its_standard_error_only_after_its_least_strain_and_frames():
-    rows = _rows(4000, v_top=1.0, dt=0.1)  # se of mu ~ 0.1 / sqrt(4000) = 0.0016 < 0.01; strain 4
-    reason, strain, se = windows.window_decision(rows, frames=40, spinup_reason=1, rules=RULES)
+    rows = _rows(4000, v_top=1.0, dt=0.1)  # one row per frame of 400: se ~ 0.1 / sqrt(400) = 0.005; strain 4
+    reason, strain, se = windows.window_decision(rows, frames=400, spinup_reason=1, rules=RULES)
     assert reason == 1 and se <= 0.01 and strain >= 1.0
-    assert_allclose(se, 0.1 / np.sqrt(4000), rtol=0.15)  # white noise: the plain standard error
+    assert_allclose(se, 0.1 / np.sqrt(400), rtol=0.15)  # white noise: the plain standard error of 400
+    # The same rows in 40 frames: se of 40 samples, 0.016 > 0.01: the window goes on.
+    reason, _, se40 = windows.window_decision(rows, frames=40, spinup_reason=1, rules=RULES)
+    assert reason == windows.CONTINUE
+    assert_allclose(se40, 0.1 / np.sqrt(40), rtol=0.25)
     assert windows.window_decision(rows, frames=9, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     short = _rows(4000, v_top=0.2, dt=0.1)  # strain 0.8 < window_strain_min
-    assert windows.window_decision(short, frames=40, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    assert windows.window_decision(short, frames=400, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     noise = 0.4 + 0.3 * np.random.default_rng(3).standard_normal(100)
     noisy = _rows(100, v_top=20.0, dt=0.1, mu=noise)  # strain 2, se ~ 0.03 > 0.01: on to the strain cap
     assert windows.window_decision(noisy, frames=40, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     capped = _rows(100, v_top=120.0, dt=0.1, mu=noise)  # strain 11.9 >= 10
     assert windows.window_decision(capped, frames=40, spinup_reason=1, rules=RULES)[0] == 2
-    assert windows.window_decision(noisy, frames=10, spinup_reason=3, rules=RULES)[0] == 4  # after a creep
+    assert windows.window_decision(noisy, frames=10, spinup_reason=3, rules=RULES)[0] == 4  # after a spin-up without flow
+
+
+def test_one_row_per_frame_is_the_last_of_each_frame_interval():
+    rows = {"step": np.arange(1, 41) * 10.0, "x": np.arange(40.0)}  # ten rows per frame of 100 steps
+    thinned = windows.one_per_frame(rows, frames=4)
+    assert thinned["step"].tolist() == [100.0, 200.0, 300.0, 400.0] and thinned["x"].tolist() == [9, 19, 29, 39]
+    assert len(windows.one_per_frame(rows, frames=80)["step"]) == 40  # never more rows than there are
 
 
 def test_time_series_tail_reads_on_and_counts_a_repeated_step_once(tmp_path):
@@ -122,9 +133,9 @@ def test_windows_file_is_read_trimmed_at_a_restart_and_tells_where_to_resume(tmp
     path.write_text("# theta_index phase start_step end_step reason strain mu_se\n"
                     "0 0 0 300 3 0.001 -1\n0 1 300 600 4 0.002 0.05\n1 0 600 900 1 0.6 -1\n")
     rows = windows.read_windows(path)
-    assert [r["reason"] for r in rows] == ["creep", "creep", "drift_free"] and np.isnan(rows[0]["mu_se"])
-    assert windows.window_columns(rows, 0) == {"spinup_end_reason": "creep", "spinup_strain": 0.001,
-                                               "window_end_reason": "creep", "window_end_mu_se": 0.05, "creep": True}
+    assert [r["reason"] for r in rows] == ["no_flow", "no_flow", "drift_free"] and np.isnan(rows[0]["mu_se"])
+    assert windows.window_columns(rows, 0) == {"spinup_end_reason": "no_flow", "spinup_strain": 0.001,
+                                               "window_end_reason": "no_flow", "window_end_mu_se": 0.05, "no_flow": True}
     assert windows.resume_variables(tmp_path) == {"resume_theta": 1, "resume_phase": 1, "resume_phase_start": 900,
                                                   "resume_spinup_reason": 1}
     windows.trim_windows(path, 899)  # a restart inside theta step 1's spin-up
@@ -198,7 +209,8 @@ def test_each_recorded_decision_follows_from_the_run_s_own_time_series(stats_run
         strain = windows.boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
         assert_allclose(w["strain"], strain, rtol=1e-6)
         if w["phase"] == 1:
-            se = windows.mu_standard_error(rows["S_xx_Nm"], rows["S_yy_Nm"], rows["S_xy_Nm"])
+            sampled = windows.one_per_frame(rows, (w["end_step"] - w["start_step"]) // n_frame)
+            se = windows.mu_standard_error(sampled["S_xx_Nm"], sampled["S_yy_Nm"], sampled["S_xy_Nm"])
             assert_allclose(w["mu_se"], se, rtol=1e-6)
             if w["reason"] == "se_target":
                 assert se <= rules.mu_se_target and strain >= rules.window_strain_min

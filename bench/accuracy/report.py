@@ -252,7 +252,7 @@ def statistics_driven_section() -> list[str]:
         return []
     text = path.read_text().splitlines()
     headline = next((ln for ln in text if ln.startswith("**CPU saved")), None)
-    caveat = next((ln for ln in text if ln.startswith("Not yet at equal error")), "")
+    caveat = next((ln for ln in text if ln.startswith("Where the cell flows")), "")
     return ["", "## Statistics-driven windows", "",
             "The `standard` level with windows that end once the block standard error of mu reaches the fixed "
             "windows' median (`stats.mu_se_target`, floerheo/windows.py), against its fixed windows on the same "

@@ -31,7 +31,7 @@ from common import cpu_seconds, loop_times, timed_shear  # noqa: E402
 from floerheo import config, reduce  # noqa: E402
 
 STATS = "standard, statistics-driven"
-EXTRA = ("spinup_end_reason", "window_end_reason", "spinup_s", "window_s", "spinup_strain", "creep")
+EXTRA = ("spinup_end_reason", "window_end_reason", "spinup_s", "window_s", "spinup_strain", "no_flow")
 
 
 def stats_cfg(replica: int, target: float) -> dict:
@@ -85,25 +85,25 @@ def report(df: pd.DataFrame, target: float) -> list[str]:
               "| --- | --- | --- | --- | --- | --- |"]
     lines += [f"| {r['setting']} | {r['cpu']:.0f} | {r['err']:.1f} | {r['err_flow']:.1f} | {r['se']:.4f} | {r['se_max']:.4f} |"
               for r in per]
-    lines += ["", f"Not yet at equal error where the cell flows: at 27-30 deg the statistics-driven mu is "
-              f"{per[1]['err_flow']:.1f} % from the reference against {per[0]['err_flow']:.1f} %, and the rows' own "
-              f"se(mu) (the reduction's, from the window's in-situ frames: median {per[1]['se']:.4f}) is above the "
-              f"target its windows stopped on ({target:.4g}). The stopping rule's se comes from the time series "
-              "(ten samples per frame, the layer's summed stress/atom), the row's from the frames (a 200 s window "
-              "holds ~13): the rule underestimates the error the row reports. The saving on creeping and slow "
-              "steps (18-24 deg) stands; deciding on the frames' series, or a least window of ~40 frames, "
-              "is the next step.", ""]
+    lines += ["", f"Where the cell flows (27-30 deg) the statistics-driven mu is {per[1]['err_flow']:.1f} % from the "
+              f"reference against {per[0]['err_flow']:.1f} % with fixed windows; the rows' own se(mu) (the reduction's, "
+              f"from the in-situ frames) has median {per[1]['se']:.4f} against {per[0]['se']:.4f} and largest "
+              f"{per[1]['se_max']:.4f} against {per[0]['se_max']:.4f}. The rule takes the se of mu on the time series "
+              "thinned to one row per frame, the sampling of the row's own se: the first rule (commit 7eb5aac) blocked "
+              "the dense series (ten rows per frame), whose se came out 2-4 times below the frames' on the same "
+              "flowing windows, and stopped them early: 48 % CPU saved, but 8.2 % against 2.8 % at 27-30 deg and a "
+              "median row se of 0.037.", ""]
     lines += ["", "Per theta step and replica (statistics-driven): why each phase ended, its length and strain, mu "
               "against the fixed window's on the same floe set.", "",
               "| theta [deg] | replica | spin-up end | spin-up [s] | spin-up strain | window end | window [s] | window strain "
-              "| mu (statistics) | mu (fixed) | mu (reference, mean) | creep |",
+              "| mu (statistics) | mu (fixed) | mu (reference, mean) | no flow |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     fixed = df[df.variant == "standard"].set_index(["theta_deg", "replica"])
     for _, r in df[df.variant == STATS].sort_values(["theta_deg", "replica"]).iterrows():
         f = fixed.loc[(r.theta_deg, r.replica)]
         lines.append(f"| {r.theta_deg:g} | {r.replica} | {r.spinup_end_reason} | {r.spinup_s:.0f} | {r.spinup_strain:.3f} "
                      f"| {r.window_end_reason} | {r.window_s:.0f} | {r.window_strain:.3f} | {r.mu:.3f} ± {r.mu_se:.3f} "
-                     f"| {f.mu:.3f} ± {f.mu_se:.3f} | {mu_ref.loc[r.theta_deg]:.3f} | {r.creep} |")
+                     f"| {f.mu:.3f} ± {f.mu_se:.3f} | {mu_ref.loc[r.theta_deg]:.3f} | {r.no_flow} |")
     z = []
     for _, r in df[df.variant == STATS].iterrows():
         f = fixed.loc[(r.theta_deg, r.replica)]
