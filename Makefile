@@ -108,7 +108,7 @@ bench-shear-modes: setup
 # one module at a time with one worker, on the fast tests (no LAMMPS), each module's time printed;
 # then the score per module. `make mutation MUTATION_MODULES="config preflight"` runs some only
 # (the table then shows the others as not run).
-MUTATION_MODULES := reduce lees_edwards stress blocking fit fsd contact config preflight
+MUTATION_MODULES := reduce lees_edwards stress blocking fit fsd contact config preflight windows
 
 .PHONY: mutation
 mutation: setup

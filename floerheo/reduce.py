@@ -265,6 +265,9 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
     return row
 
 
+NO_FLOW_REASON = "no flow: statistics-driven window cut to stats.min_frames"
+
+
 def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
     """How theta step ``theta_index`` was cut: why its spin-up and window ended (windows.py's
     reasons, ``fixed`` for fixed windows), the spin-up's duration [s] and boundary strain, the
@@ -358,6 +361,8 @@ def reduce_run(shear_dir: str | Path, fsd_info: dict, cfg: dict, version: str = 
                "contact_stress_source": CONTACT_STRESS_SOURCES[stress_source],
                "control_volume": CONTROL_VOLUME[stress_source != "stress/atom"],
                **run_length_columns(ts[(ts.theta_index == k) & (ts.phase == 0)], cell, cfg, k)}
+        if row["window_end_reason"] == "no_flow":  # a window cut to its least length: no steady-state value
+            row.update(steady_columns([r for r in (row["steady_reason"], NO_FLOW_REASON) if r]))
         out.append(row)
         profile.insert(0, "theta_deg", row["theta_deg"])
         profile.insert(0, "theta_index", k)

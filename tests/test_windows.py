@@ -187,6 +187,7 @@ def stats_runs(tmp_path_factory, prepared_pack):
     return cfg, out
 
 
+@pytest.mark.lammps
 def test_each_recorded_decision_follows_from_the_run_s_own_time_series(stats_runs, prepared_pack):
     cfg, runs = stats_runs
     rules = windows.Rules.from_config(cfg)
@@ -226,6 +227,7 @@ def test_each_recorded_decision_follows_from_the_run_s_own_time_series(stats_run
         dumps.outputs_in_run(w["start_step"], w["end_step"] - w["start_step"], n_frame) for w in phases if w["phase"]]
 
 
+@pytest.mark.lammps
 def test_statistics_driven_run_is_shorter_than_fixed_windows_and_agrees_with_them(stats_runs, prepared_pack):
     cfg, runs = stats_runs
     info = json.loads((prepared_pack / "fsd.json").read_text())
@@ -242,6 +244,8 @@ def test_statistics_driven_run_is_shorter_than_fixed_windows_and_agrees_with_the
     assert (np.abs(z) < 3).all(), z.tolist()
 
 
+@pytest.mark.lammps
+@pytest.mark.mpi
 def test_two_ranks_take_the_same_decisions_and_give_the_same_statistics(stats_runs, prepared_pack):
     """Every rank sets the same phase_done from rank 0's broadcast decision: a rank deciding
     otherwise would leave the other waiting in its run (the run would not finish). The ranks'
@@ -258,6 +262,7 @@ def test_two_ranks_take_the_same_decisions_and_give_the_same_statistics(stats_ru
     assert one.spinup_end_reason[0] == two.spinup_end_reason[0]
 
 
+@pytest.mark.lammps
 def test_lmp_by_hand_with_statistics_driven_windows_says_what_runs_next(tmp_path, prepared_pack):
     """`lmp -in shear_wall.lmp` with stats_driven 1 stops after the set-up and names the file the
     mpi4py driver runs: by hand, the deck runs fixed windows (stats_driven 0)."""
@@ -283,6 +288,7 @@ shear.run_shear(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), pack / "floes.csv"
 """
 
 
+@pytest.mark.lammps
 def test_a_run_killed_in_a_window_resumes_where_windows_txt_ends(tmp_path, prepared_pack):
     """kill -9 after theta step 0 (its restart written) and rerun: the resumed run goes on from
     that restart with the phases windows.txt records; theta step 0 is kept byte for byte, theta
@@ -333,3 +339,26 @@ def test_a_run_killed_in_a_window_resumes_where_windows_txt_ends(tmp_path, prepa
     assert resumed.mu[0] == uninterrupted.mu[0]
     z = (resumed.mu - uninterrupted.mu) / np.hypot(resumed.mu_se, uninterrupted.mu_se)
     assert (np.abs(z) < 3).all(), z.tolist()
+
+
+@pytest.mark.lammps
+def test_a_theta_step_without_flow_ends_early_and_its_row_is_not_steady(tmp_path, prepared_pack):
+    """The test pack at theta 0 deg does not flow: its spin-up ends ``no_flow`` after a quarter of
+    shear.spinup_s (at the first frame step past it), its window after stats.min_frames frames of
+    the 40 it may have, and its row says so and is left out of the fits (not steady)."""
+    raw = yaml.safe_load((REPO / ".test" / "config.yaml").read_text())
+    raw.setdefault("run", {})["driver"] = "mpi4py"
+    raw["stats"] = {"mu_se_target": 0.01}
+    raw["shear"].update(theta_start_deg=0, theta_stop_deg=0)
+    raw["output"].update(frames_per_window=40, timeseries_per_window=160)
+    cfg = config.validate(raw)
+    shear.run_shear(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), prepared_pack / "floes.csv",
+                    prepared_pack / "prepared.data", tmp_path, tmp_path / "log.lammps")
+    cell = dumps.read_cell(tmp_path / "cell.json")
+    spin, win = cell["windows"]
+    n_frame, quarter = cell["n_frame"], windows.NO_FLOW_TEST_FRACTION * cfg["shear"]["spinup_s"] / cell["dt_s"]
+    assert spin["reason"] == "no_flow" and spin["end_step"] == -(-np.ceil(quarter) // n_frame) * n_frame
+    assert win["reason"] == "no_flow" and win["end_step"] - win["start_step"] == cfg["stats"]["min_frames"] * n_frame
+    steps, _ = reduce.reduce_run(tmp_path, json.loads((prepared_pack / "fsd.json").read_text()), cfg, "A")
+    row = steps.iloc[0]
+    assert row.no_flow and not row.steady and reduce.NO_FLOW_REASON in row.steady_reason

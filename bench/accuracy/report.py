@@ -253,11 +253,12 @@ def statistics_driven_section() -> list[str]:
     text = path.read_text().splitlines()
     headline = next((ln for ln in text if ln.startswith("**CPU saved")), None)
     caveat = next((ln for ln in text if ln.startswith("Where the cell flows")), "")
+    sweep = next((ln for ln in text if ln.startswith("The same floe sets and target through")), "")
     return ["", "## Statistics-driven windows", "",
             "The `standard` level with windows that end once the block standard error of mu reaches the fixed "
             "windows' median (`stats.mu_se_target`, floerheo/windows.py), against its fixed windows on the same "
             "points and floe sets: " + (headline or "see the file") + " Per theta step, why each phase ended: "
-            "`statistics_driven.md` (`bench/accuracy/statistics_driven.py`).", "", caveat]
+            "`statistics_driven.md` (`bench/accuracy/statistics_driven.py`).", "", caveat, "", sweep]
 
 
 def sci(v, e):
