@@ -1,6 +1,7 @@
 """The wall mode's reduction on constructed inputs whose answers are known in closed form:
 frames and contacts of a small floe column pack, and window time series."""
 
+import json
 import shutil
 from pathlib import Path
 
@@ -10,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate
 
-from floerheo import blocking, dumps, reduce, stress
+from floerheo import blocking, dumps, insitu, reduce, stress, windows
 from floerheo.dumps import Frame, TruncatedOutputError
 
 RHO, H_ICE = 920.0, 0.5
@@ -645,3 +646,91 @@ def test_fixed_windows_record_how_each_step_was_cut_and_whether_it_flows(cfg):
     assert_allclose(out["spinup_strain"], 0.01 * 20.0 / 100.0, rtol=1e-12)
     budget = cfg["shear"]["spinup_s"] + cfg["shear"]["window_s"]
     assert out["no_flow"] == bool(out["spinup_strain"] / cfg["shear"]["spinup_s"] * budget < cfg["stats"]["spinup_strain"])
+
+
+def test_statistics_driven_rows_take_how_each_step_was_cut_from_windows_txt(cfg, tmp_path):
+    """The committed wall run read as a statistics-driven one (windows.txt with its own phases):
+    the same counts and statistics, the reasons and spin-up length from windows.txt, and a window
+    ended on no flow flagged not steady with its reason (the fixed run's own reasons kept)."""
+    run = tmp_path / "wall"
+    shutil.copytree(WALL, run)
+    cell = json.loads((WALL / "cell.json").read_text())
+    (run / "cell.json").write_text(json.dumps({**cell, "stats_driven": 1}))
+    n_spin, n_win = cell["n_spinup"], cell["n_window"]
+    (run / "windows.txt").write_text(
+        "# theta_index phase start_step end_step reason strain mu_se\n"
+        f"0 0 0 {n_spin} 3 0.004 -1\n0 1 {n_spin} {n_spin + n_win} 4 0.01 0.05\n"
+        # (theta step 1's spin-up recorded shorter: its length is its own)
+        f"1 0 {n_spin + n_win + 1000} {2 * n_spin + n_win} 1 0.6 -1\n1 1 {2 * n_spin + n_win} {2 * (n_spin + n_win)} 1 1.5 0.02\n")
+    fixed, _ = reduce.reduce_run(WALL, FSD_INFO, cfg, source="frames")  # the committed run has frames only
+    driven, _ = reduce.reduce_run(run, FSD_INFO, cfg, source="frames")
+    assert_allclose(driven.mu, fixed.mu, rtol=0) and (driven.n_frames == fixed.n_frames).all()
+    assert driven.spinup_end_reason.tolist() == ["no_flow", "drift_free"]
+    assert driven.window_end_reason.tolist() == ["no_flow", "se_target"]
+    assert driven.no_flow.tolist() == [True, False] and driven.window_end_mu_se.tolist() == [0.05, 0.02]
+    assert_allclose(driven.spinup_s, [n_spin * cell["dt_s"], (n_spin - 1000) * cell["dt_s"]], rtol=1e-15)
+    assert driven.spinup_strain.tolist() == [0.004, 0.6]
+    assert not driven.steady[0] and driven.steady_reason[0].endswith(reduce.NO_FLOW_REASON)
+    before = [r for r in (fixed.steady_reason[0],) if r]
+    assert driven.steady_reason[0] == "; ".join(before + [reduce.NO_FLOW_REASON])
+    assert driven.steady[1] == fixed.steady[1] and driven.steady_reason[1] == fixed.steady_reason[1]
+    assert fixed.window_end_reason.tolist() == ["fixed", "fixed"] and fixed.spinup_end_reason.tolist() == ["fixed"] * 2
+    # Fixed windows: each step's own spin-up rows give its strain.
+    ts = dumps.read_timeseries(WALL / "timeseries.txt")
+    for k in (0, 1):
+        spin = ts[(ts.theta_index == k) & (ts.phase == 0)]
+        assert fixed.spinup_strain[k] == windows.boundary_strain(spin.time_s, spin.v_top_m_s, spin.L_x2_m)
+
+
+def test_layer_lines_without_contact_frames_and_the_drag_share_of_one_pascal():
+    assert reduce.window_layer_lines([], None, [], [3.0, 5.0]) == (0.0, 4.0)  # the frozen line, the top's mean
+    assert_allclose(reduce.drag_share({"drag_shear_Pa": 1.0, "tau_expected_Pa": 11.0}), 0.1, rtol=1e-15)
+    assert reduce.drag_share({"drag_shear_Pa": 0.0, "tau_expected_Pa": 11.0}) == 0.0
+
+
+def _with_insitu_records(run: Path, cfg) -> None:
+    """The committed run's in-situ records, written as the deck's fix ave/time would from the sums
+    the frames give (insitu.frame_sums: the same sums, tests/test_insitu.py checks them against
+    LAMMPS's own records to 1e-6)."""
+    cell = dumps.read_cell(run / "cell.json")
+    counts = dumps.wall_counts(cell)
+    for k in range(cell["n_theta"]):
+        frames = dumps.read_frames(run / f"frames_{k}.dump", counts.frames[k])
+        contacts = dumps.read_contacts(run / f"contacts_{k}.dump", counts.frames[k])
+        sums, bins = insitu.frame_sums(frames, contacts, cell, cfg, cfg["reduce"]["profile_bins"])
+        # What frame_sums keeps as heights the deck sums as force-weighted absolute x2 (frozen layer at rest).
+        sums = sums.assign(Z_bottom_Nm=sums.F_bottom_N * (sums.z_lo_m + cell["y_frozen_m"]),
+                           Z_top_Nm=sums.F_top_N * (sums.z_hi_m + cell["y_frozen_m"]), bottom_shift_m=0.0)
+        (run / f"insitu_{k}.txt").write_text("# in-situ record\n" + "".join(
+            f"{int(r.step)} " + " ".join(f"{r[c]:.17g}" for c in dumps.RECORD_COLUMNS) + "\n" for _, r in sums.iterrows()))
+        (run / f"bins_{k}.txt").write_text("# bins\n" + "".join(
+            f"{int(step)} {len(b)}\n" + "".join(f"{i + 1} " + " ".join(f"{v:.17g}" for v in row) + "\n"
+                                                 for i, row in enumerate(b))
+            for step, b in zip(sums.step, bins)))
+
+
+def test_the_in_situ_records_are_the_default_source_and_give_the_frames_numbers(cfg, tmp_path):
+    run = tmp_path / "wall"
+    shutil.copytree(WALL, run)
+    _with_insitu_records(run, cfg)
+    from_records, _ = reduce.reduce_run(run, FSD_INFO, cfg)  # default: the in-situ records
+    from_frames, _ = reduce.reduce_run(run, FSD_INFO, cfg, source="frames")
+    assert from_records.contact_stress_source.tolist() == [reduce.CONTACT_STRESS_SOURCES["in-situ"]] * 2
+    numeric = [c for c in from_frames.columns if pd.api.types.is_float_dtype(from_frames[c])]
+    assert_allclose(from_records[numeric].to_numpy(float), from_frames[numeric].to_numpy(float), rtol=1e-12, atol=1e-12)
+    with pytest.raises(ValueError, match="source = 'logs', not one of"):
+        reduce.reduce_run(run, FSD_INFO, cfg, source="logs")
+    # A window's records one frame short (the last one lost) do not pass for a window.
+    cut = run.parent / "cut"
+    shutil.copytree(run, cut)
+    lines = (cut / "insitu_1.txt").read_text().splitlines(keepends=True)
+    (cut / "insitu_1.txt").write_text("".join(lines[:-1]))
+    blocks = (cut / "bins_1.txt").read_text().splitlines(keepends=True)
+    (cut / "bins_1.txt").write_text("".join(blocks[:-(cfg["reduce"]["profile_bins"] + 1)]))
+    with pytest.raises(TruncatedOutputError, match="insitu_1.txt: holds 3 frames, the run wrote 4"):
+        reduce.reduce_run(cut, FSD_INFO, cfg)
+    for k in (0, 1):
+        (run / f"frames_{k}.dump").unlink()
+    with pytest.raises(FileNotFoundError, match=r"frames_0.dump: the run wrote no floe frames \(set output.floe_frames: "
+                                                r"true to write them, or reduce its in-situ records\)"):
+        reduce.reduce_run(run, FSD_INFO, cfg, source="frames")

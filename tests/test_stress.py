@@ -42,6 +42,13 @@ def test_kinetic_stress_by_hand():
     rot = stress.rotational_stress(np.array([4.0]), np.array([0.5]), area_m2=2.0)
     assert_allclose(rot, np.eye(2) * 0.25)  # (1/2V) M Omega^2, tensile
     assert stress.pressure(rot) < 0 and stress.shear_stress(rot) == 0
+    assert_allclose(stress.rotational_stress(np.array([4.0, 2.0]), np.array([1.0, 2.0]), area_m2=2.0),
+                    np.eye(2) * 0.5 * (4.0 + 8.0) / 2.0)  # sum M Omega^2 = 12 J
+
+
+def test_pressure_is_minus_the_mean_normal_stress():
+    sigma = np.array([[-3.0, 7.0], [11.0, -5.0]])  # off-diagonals apart from the diagonal
+    assert stress.pressure(sigma) == 4.0 and stress.shear_stress(sigma) == 7.0
 
 
 def test_binned_profile_removes_a_linear_shear_flow():
@@ -87,6 +94,9 @@ def test_binned_mean_velocity_edges_empty_bins_and_weights():
     assert_allclose(uy, [1.5, 1.5 + (4.0 - 1.5) * 1.5 / 3.0, 4.0])
     ux, uy, idx = stress.binned_mean_velocity(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), edges)
     assert np.isnan(ux).all() and np.isnan(uy).all()
+    # Floes in the first bin only: every bin of the edges, the empty ones at the nearest value.
+    ux, uy, idx = stress.binned_mean_velocity(np.array([0.5]), np.array([2.0]), np.array([1.0]), np.array([1.0]), edges)
+    assert ux.tolist() == [2.0, 2.0, 2.0] and uy.tolist() == [1.0, 1.0, 1.0]
 
 
 def test_disc_area_below_a_line_and_drag_force():

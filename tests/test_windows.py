@@ -159,6 +159,196 @@ def test_statistics_driven_windows_need_the_mpi4py_driver_and_an_ordered_strain_
         config.validate(raw)
 
 
+# --- edges of each rule (each limit exactly at its value) and the callback without LAMMPS ------
+
+def test_boundary_strain_integrates_a_varying_rate_by_trapezoids():
+    t = np.array([0, 1, 3, 6])  # integers: the strain is the same
+    v = np.array([0.0, 2.0, 4.0, 4.0])
+    assert windows.boundary_strain(t, v, np.full(4, 2.0)) == (1.0 + 6.0 + 12.0) / 2.0  # trapezoids of v / L
+    assert windows.boundary_strain([5.0], [1.0], [1.0]) == 0.0  # one row: no interval
+    assert windows.boundary_strain([0.0, 2.0], [1.0, 3.0], [1.0, 1.0]) == 4.0  # two rows: one interval
+
+
+def test_standard_error_needs_eight_rows():
+    r = _rows(8, 1.0)
+    assert np.isfinite(windows.mu_standard_error(r["S_xx_Nm"], r["S_yy_Nm"], r["S_xy_Nm"]))
+    assert windows.mu_standard_error(r["S_xx_Nm"][:7], r["S_yy_Nm"][:7], r["S_xy_Nm"][:7]) == np.inf
+
+
+def test_one_frame_keeps_the_last_row_only():
+    rows = {"step": np.arange(1.0, 11.0)}
+    assert windows.one_per_frame(rows, frames=1)["step"].tolist() == [10.0]
+    assert windows.one_per_frame(rows, frames=0)["step"].tolist() == [10.0]  # before the first frame
+
+
+def test_each_rule_ends_a_phase_exactly_at_its_limit():
+    rows = _rows(64, v_top=1.0, dt=1.0)
+    strain = windows.boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
+    at = windows.Rules(mu_se_target=1.0, spinup_strain=strain, window_strain_min=strain, window_strain_max=strain,
+                       min_frames=10, spinup_s=1e6, window_s=1e6)
+    assert windows.spinup_decision(rows, 10.0, at)[0] == 1  # strain == spinup_strain is enough
+    assert windows.window_decision(rows, 64, 1, at)[0] == 2  # strain == window_strain_max ends it
+    se = windows.window_decision(rows, 64, 1, RULES)[2]
+    on_target = windows.Rules(**{**at.__dict__, "mu_se_target": se, "window_strain_max": 1e9})
+    assert windows.window_decision(rows, 64, 1, on_target)[0] == 1  # se == target is enough
+    # The no-flow test at its limit: 0.0625 / 16 s x (64 + 64) s = 0.5 exactly is a flow.
+    powers = windows.Rules(0.01, 0.5, 1.0, 10.0, 10, spinup_s=64.0, window_s=64.0)
+    assert not windows.no_flow(0.0625, 16.0, powers) and windows.no_flow(0.0624, 16.0, powers)
+    # No spin-up at all (shear.spinup_s = 0): never "no flow" before any time has passed.
+    assert windows.no_flow(0.0, 0.0, windows.Rules(0.01, 0.5, 1.0, 10.0, 10, spinup_s=0.0, window_s=64.0)) is False
+
+
+def test_a_spinup_of_eight_rows_can_end_and_the_no_flow_test_starts_at_a_quarter_of_spinup_s():
+    mu = [0.5, 0.3, 0.6, 0.2, 0.40, 0.39, 0.39, 0.40]  # second half: no drift (blocking.drift_free's edge test)
+    assert windows.spinup_decision(_rows(8, v_top=100.0, mu=mu), 7.0, RULES)[0] == 1
+    short = windows.Rules(0.01, 0.5, 1.0, 10.0, 10, spinup_s=2.0, window_s=2.0)
+    assert windows.no_flow(0.0, 0.5, short) and not windows.no_flow(0.0, 0.49, short)
+
+
+def test_the_drift_test_is_on_mu_not_on_the_stresses():
+    """p and tau^c rising together (mu constant): no drift of mu, so the spin-up ends."""
+    n = 64
+    rows = _rows(n, v_top=1.0, mu=np.full(n, 0.4) + 0.01 * np.random.default_rng(4).standard_normal(n))
+    ramp = np.linspace(1.0, 3.0, n)
+    rows = {**rows, **{k: rows[k] * ramp for k in ("S_xx_Nm", "S_yy_Nm", "S_xy_Nm")}}
+    assert windows.spinup_decision(rows, 50.0, RULES)[0] == 1
+
+
+def test_rules_from_the_config_and_through_the_deck_are_the_same(test_cfg):
+    cfg = config.validate({**yaml.safe_load((REPO / ".test" / "config.yaml").read_text()),
+                           "run": {"driver": "mpi4py"},
+                           "stats": {"mu_se_target": 0.03, "spinup_strain": 0.4, "window_strain_min": 0.7,
+                                     "window_strain_max": 7.0, "min_frames": 9}})
+    rules = windows.Rules.from_config(cfg)
+    assert rules == windows.Rules(0.03, 0.4, 0.7, 7.0, 9, cfg["shear"]["spinup_s"], cfg["shear"]["window_s"])
+    deck = {**{k: str(v) for k, v in rules.deck_variables().items()},
+            "spinup_time": str(cfg["shear"]["spinup_s"]), "window_time": str(cfg["shear"]["window_s"])}
+    assert rules.deck_variables()["stats_driven"] == 1
+    assert windows.Rules.from_deck(deck.__getitem__) == rules
+    assert set(rules.deck_variables()) <= set(shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"),
+                                                                     np.array([5.0, 6.0])))
+
+
+def test_the_longest_spinup_is_n_spinup_rounded_up_to_whole_frames():
+    assert [windows.longest_spinup_steps({"n_spinup": n, "n_frame": 20}) for n in (1, 20, 21, 40)] == [20, 20, 40, 40]
+
+
+class _Lammps:
+    """What WindowStats asks of LAMMPS: deck variables, and internal variables it sets."""
+
+    def __init__(self, **variables):
+        self.variables, self.set = variables, {}
+
+    def extract_variable(self, name):
+        return self.variables[name]
+
+    def set_internal_variable(self, name, value):
+        self.set[name] = value
+
+
+class _Comm:
+    def __init__(self, rank=0, decision=None):
+        self.rank, self.decision, self.sent = rank, decision, []
+
+    def Get_rank(self):
+        return self.rank
+
+    def bcast(self, value, root=0):
+        self.sent.append(value)
+        return value if self.rank == root else self.decision
+
+
+def _write_timeseries(path: Path, rows: dict, theta_index: int, phase: int) -> None:
+    names = "step time_s theta_index phase theta_deg v_top_m_s v_top_y_m_s L_x2_m ke_middle_J S_xx_Nm S_yy_Nm S_xy_Nm"
+    lines = [f"{int(s)} {t:.17g} {theta_index} {phase} 30 {v:.17g} 0 {L:.17g} 1 {xx:.17g} {yy:.17g} {xy:.17g}"
+             for s, t, v, L, xx, yy, xy in
+             zip(rows["step"], rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"], rows["S_xx_Nm"], rows["S_yy_Nm"],
+                 rows["S_xy_Nm"])]
+    path.write_text("# " + names + "\n" + "\n".join(lines) + "\n")
+
+
+def test_the_callback_decides_on_rank_0_and_sets_the_same_variables_on_every_rank(tmp_path):
+    rows = _rows(400, v_top=5.0, dt=0.1)  # strain 2
+    rows["step"] = 10.0 * np.arange(1, 401)  # 400 rows after the window's start at step 0
+    _write_timeseries(tmp_path / "timeseries.txt", rows, theta_index=2, phase=1)
+    deck = dict(theta_index=2.0, phase=1.0, phase_start=0.0, spinup_reason=1.0, n_frame=100.0, dt=0.01)
+    rules = windows.Rules(**{**RULES.__dict__, "mu_se_target": 0.05})  # 40 frames of noise 0.1: se ~0.016
+    lmp, comm = _Lammps(**deck), _Comm()
+    stats = windows.WindowStats(lmp, comm, tmp_path, rules)
+    f = np.ones((3, 3))
+    stats(None, 4000, 3, None, None, f)
+    assert (f == 0).all()  # nothing added to any force
+    reason, strain, se = comm.sent[0]
+    sampled = windows.one_per_frame(rows, 40)
+    assert reason == 1 and strain == windows.boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
+    assert se == windows.mu_standard_error(sampled["S_xx_Nm"], sampled["S_yy_Nm"], sampled["S_xy_Nm"])
+    assert lmp.set == {"phase_strain": strain, "phase_mu_se": se, "end_reason": 1.0, "phase_done": 1.0}
+    state = json.loads((tmp_path / windows.STATE_FILE).read_text())
+    assert state == {"step": 4000, "theta_index": 2, "phase": 1, "strain": strain, "mu_se": se,
+                     "mu_se_target": rules.mu_se_target}
+    stats(None, 4000, 3, None, None, f)  # the next run's set-up on the same step: not decided again
+    assert len(comm.sent) == 1
+    # Another rank reads nothing and takes rank 0's decision.
+    other, lmp_other = _Comm(rank=1, decision=(1, strain, se)), _Lammps(**deck)
+    follower = windows.WindowStats(lmp_other, other, tmp_path / "elsewhere", rules)
+    assert follower.tail is None
+    follower(None, 4000, 3, None, None, np.ones((1, 3)))
+    assert other.sent == [None] and lmp_other.set == lmp.set
+    # Going on: only the strain and se are set; a spin-up has no se (-1).
+    lmp_on = _Lammps(**{**deck, "phase": 0.0})
+    _write_timeseries(tmp_path / "timeseries.txt", _rows(20, v_top=0.0001, dt=0.1) | {"step": 10.0 * np.arange(1, 21)},
+                      theta_index=2, phase=0)
+    windows.WindowStats(lmp_on, _Comm(), tmp_path, RULES)(None, 200, 3, None, None, np.ones((1, 3)))
+    assert set(lmp_on.set) == {"phase_strain", "phase_mu_se"} and lmp_on.set["phase_mu_se"] == -1.0
+    assert json.loads((tmp_path / windows.STATE_FILE).read_text())["mu_se"] is None
+
+
+def test_the_callback_counts_time_and_frames_from_the_phase_s_start(tmp_path):
+    """A spin-up from step 10 000 is 2 s old at step 10 200 (dt 0.01 s), not 202 s: too early for the
+    no-flow test (a quarter of 100 s); a window from step 10 000 after a spin-up without flow ends
+    once it holds stats.min_frames frames of 100 steps, at step 11 000, not before."""
+    slow = _rows(20, v_top=1e-6, dt=0.1) | {"step": 10000 + 10.0 * np.arange(1, 21)}
+    _write_timeseries(tmp_path / "timeseries.txt", slow, theta_index=0, phase=0)
+    deck = dict(theta_index=0.0, phase=0.0, phase_start=10000.0, spinup_reason=0.0, n_frame=100.0, dt=0.01)
+    lmp = _Lammps(**deck)
+    windows.WindowStats(lmp, _Comm(), tmp_path, RULES)(None, 10200, 1, None, None, np.ones((1, 3)))
+    assert "phase_done" not in lmp.set
+    for step, done in ((10900, False), (11000, True)):
+        rows = _rows(100, v_top=1e-6, dt=0.1) | {"step": 10000 + 10.0 * np.arange(1, 101)}
+        _write_timeseries(tmp_path / "timeseries.txt", rows, theta_index=0, phase=1)
+        lmp = _Lammps(**{**deck, "phase": 1.0, "spinup_reason": 3.0})
+        windows.WindowStats(lmp, _Comm(), tmp_path, RULES)(None, step, 1, None, None, np.ones((1, 3)))
+        assert ("phase_done" in lmp.set) is done and (lmp.set.get("end_reason") == 4.0) is done
+
+
+def test_the_tail_reader_goes_on_where_it_stopped_and_reads_the_header_once(tmp_path):
+    path = tmp_path / "timeseries.txt"
+    _write_timeseries(path, {**_rows(3, 1.0), "step": np.array([10.0, 20.0, 30.0])}, 0, 0)
+    tail = windows.TimeSeriesTail(path)
+    tail.read()
+    first = tail.pos
+    assert first == path.stat().st_size and tail.names[:2] == ["step", "time_s"] and len(tail.rows) == 3
+    with open(path, "a") as f:
+        f.write("# step time_s theta_index phase theta_deg v_top_m_s v_top_y_m_s L_x2_m ke_middle_J S_xx_Nm S_yy_Nm S_xy_Nm\n"
+                "40 0.4 0 0 30 1 0 100 1 -1 -1 0.5\n")
+    tail.read()
+    assert len(tail.rows) == 4 and tail.pos == path.stat().st_size and tail.names[0] == "step"
+    assert tail.phase_rows(0, 0, 15)["step"].dtype == float
+    assert tail.phase_rows(5, 1, 0)["step"].size == 0  # a phase without rows yet (its first check)
+
+
+def test_windows_file_edges(tmp_path):
+    assert windows.resume_variables(tmp_path) == {"resume_theta": 0, "resume_phase": 0, "resume_phase_start": -1,
+                                                  "resume_spinup_reason": 0}  # no windows.txt yet
+    path = tmp_path / windows.WINDOWS_FILE
+    path.write_text("# header\n0 0 0 300 1 0.6 -1\n0 1 300 600 1 2.0 0\n1 0 600 900 2 0.1 -1\n1 1 900 1200 3 0.5 0.02\n")
+    rows = windows.read_windows(path)
+    assert rows[1]["mu_se"] == 0.0 and rows[1]["start_step"] == 300  # an se of exactly 0 is a value
+    assert windows.window_columns(rows, 1)["spinup_end_reason"] == "time_max"  # theta step 1's own spin-up
+    windows.trim_windows(path, 900)  # a restart at the end of theta step 1's spin-up keeps it
+    assert len(windows.read_windows(path)) == 3
+
+
 # --- real runs -----------------------------------------------------------------------------------
 
 def _stats_config(target: float) -> dict:
