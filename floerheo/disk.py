@@ -34,9 +34,12 @@ RECORD_BYTES = {
     "frame header": 230.0,            # a dump frame's ITEM lines
     "Lees-Edwards time-series row": 155.0,
     "Lees-Edwards profile sample": 220.0,  # profile_<k>.txt, per sample: 10 x2 bins and a header
-    "log": 33000.0,                   # log.lammps of the wall deck: its echo
+    # log.lammps of the wall deck: its echo, and each theta step's loop, thermo lines and echoed
+    # includes (the test config's run with 1 and 3 theta steps: 45 803 and 69 768 B).
+    "log": 33800.0,
+    "log per window": 12000.0,
     "Lees-Edwards log": 20000.0,
-    "log per window": 10500.0,        # log.lammps: each theta step or rate's loop and thermo lines
+    "Lees-Edwards log per window": 10500.0,  # each rate's loop and thermo lines
 }
 KINDS = ("records", "timeseries", "cell", "log", "floe_frames", "contact_frames")
 
@@ -51,7 +54,7 @@ def run_bytes(cfg: dict, n_floes: int, windows: list[tuple[float, float]]) -> di
     sizes = dict.fromkeys(KINDS, 0.0)
     sizes["cell"] = 500.0
     if cfg["shear_mode"] == "lees_edwards":
-        sizes["log"] = b["Lees-Edwards log"] + n * b["log per window"]
+        sizes["log"] = b["Lees-Edwards log"] + n * b["Lees-Edwards log per window"]
         sizes["timeseries"] = samples * b["Lees-Edwards time-series row"]
         sizes["records"] = n * per_window * b["Lees-Edwards profile sample"]
         return sizes

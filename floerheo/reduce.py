@@ -272,9 +272,10 @@ def run_length_columns(spinup, cell: dict, cfg: dict, theta_index: int) -> dict:
     """How theta step ``theta_index`` was cut: why its spin-up and window ended (windows.py's
     reasons, ``fixed`` for fixed windows), the spin-up's duration [s] and boundary strain, the
     window's block standard error of mu when it ended (statistics-driven), and ``no_flow``: the
-    spin-up's strain rate would not shear the layer stats.spinup_strain within shear.spinup_s +
-    shear.window_s (windows.no_flow, applied to fixed windows at the spin-up's end; not the
-    quasi-static flag, which compares V_top's fluctuations with its mean)."""
+    strain rate would not shear the layer stats.spinup_strain within shear.spinup_s +
+    shear.window_s (windows.no_flow: statistics-driven, the window ended on it; fixed windows,
+    the test applied to the spin-up at its end; not the quasi-static flag, which compares
+    V_top's fluctuations with its mean)."""
     from . import windows
     if cell.get("stats_driven"):
         out = windows.window_columns(cell["windows"], theta_index)

@@ -21,7 +21,8 @@ Window ends, after at least ``stats.min_frames`` frames:
                   is at most ``stats.mu_se_target`` and the window has sheared
                   ``stats.window_strain_min``;
   ``strain_max``  the window has sheared ``stats.window_strain_max``;
-  ``no_flow``     the spin-up ended on no flow: the window stops at its minimum;
+  ``no_flow``     the spin-up ended on no flow and the window, at its least length, still does
+                  not flow by the same test on its own strain and time: it stops there;
   ``time_max``    shear.window_s has passed.
 Windows bounded in strain give every pressure the same statistics per unit of strain.
 
@@ -134,15 +135,20 @@ def no_flow(strain: float, elapsed_s: float, rules: Rules) -> bool:
                 and strain / elapsed_s * (rules.spinup_s + rules.window_s) < rules.spinup_strain)
 
 
-def window_decision(rows: dict, frames: int, spinup_reason: int, rules: Rules) -> tuple[int, float, float]:
+def window_decision(rows: dict, frames: int, elapsed_s: float, spinup_reason: int,
+                    rules: Rules) -> tuple[int, float, float]:
     """(reason code or CONTINUE, strain so far, se of mu so far) of a window after ``frames``
-    frames; the se from the rows thinned to one per frame (:func:`one_per_frame`)."""
+    frames and ``elapsed_s`` [s]; the se from the rows thinned to one per frame
+    (:func:`one_per_frame`). After a spin-up without flow the window ends at its least length
+    only if it still does not flow by the same test (:func:`no_flow` on the window's own strain
+    and time): a flow that starts late (creep giving way near the yield angle) goes on as any
+    window."""
     strain = boundary_strain(rows["time_s"], rows["v_top_m_s"], rows["L_x2_m"])
     sampled = one_per_frame(rows, frames)
     se = mu_standard_error(sampled["S_xx_Nm"], sampled["S_yy_Nm"], sampled["S_xy_Nm"])
     if frames < rules.min_frames:
         return CONTINUE, strain, se
-    if SPINUP_REASONS.get(spinup_reason) == "no_flow":
+    if SPINUP_REASONS.get(spinup_reason) == "no_flow" and no_flow(strain, elapsed_s, rules):
         return 4, strain, se
     if strain >= rules.window_strain_max:
         return 2, strain, se
@@ -207,7 +213,8 @@ class WindowStats:
             se = np.nan
         else:
             frames = (step - start) // int(self._var("n_frame"))
-            reason, strain, se = window_decision(rows, frames, int(self._var("spinup_reason")), self.rules)
+            reason, strain, se = window_decision(rows, frames, (step - start) * self._var("dt"),
+                                                 int(self._var("spinup_reason")), self.rules)
         (self.folder / STATE_FILE).write_text(json.dumps(
             {"step": step, "theta_index": k, "phase": phase, "strain": strain,
              "mu_se": None if not np.isfinite(se) else se, "mu_se_target": self.rules.mu_se_target}))
@@ -249,7 +256,7 @@ def window_columns(windows: list[dict], theta_index: int) -> dict:
     spin = next(w for w in windows if w["theta_index"] == theta_index and w["phase"] == 0)
     win = next(w for w in windows if w["theta_index"] == theta_index and w["phase"] == 1)
     return {"spinup_end_reason": spin["reason"], "spinup_strain": spin["strain"],
-            "window_end_reason": win["reason"], "window_end_mu_se": win["mu_se"], "no_flow": spin["reason"] == "no_flow"}
+            "window_end_reason": win["reason"], "window_end_mu_se": win["mu_se"], "no_flow": win["reason"] == "no_flow"}
 
 
 def longest_spinup_steps(cell: dict) -> int:

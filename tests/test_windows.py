@@ -89,22 +89,26 @@ def test_no_flow_is_a_rate_that_would_not_shear_the_spinup_strain_in_the_whole_b
 
 def test_window_ends_on_its_standard_error_only_after_its_least_strain_and_frames():
     rows = _rows(4000, v_top=1.0, dt=0.1)  # one row per frame of 400: se ~ 0.1 / sqrt(400) = 0.005; strain 4
-    reason, strain, se = windows.window_decision(rows, frames=400, spinup_reason=1, rules=RULES)
+    reason, strain, se = windows.window_decision(rows, frames=400, elapsed_s=400.0, spinup_reason=1, rules=RULES)
     assert reason == 1 and se <= 0.01 and strain >= 1.0
     assert_allclose(se, 0.1 / np.sqrt(400), rtol=0.15)  # white noise: the plain standard error of 400
     # The same rows in 40 frames: se of 40 samples, 0.016 > 0.01: the window goes on.
-    reason, _, se40 = windows.window_decision(rows, frames=40, spinup_reason=1, rules=RULES)
+    reason, _, se40 = windows.window_decision(rows, frames=40, elapsed_s=400.0, spinup_reason=1, rules=RULES)
     assert reason == windows.CONTINUE
     assert_allclose(se40, 0.1 / np.sqrt(40), rtol=0.25)
-    assert windows.window_decision(rows, frames=9, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    assert windows.window_decision(rows, frames=9, elapsed_s=400.0, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     short = _rows(4000, v_top=0.2, dt=0.1)  # strain 0.8 < window_strain_min
-    assert windows.window_decision(short, frames=400, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    assert windows.window_decision(short, frames=400, elapsed_s=400.0, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     noise = 0.4 + 0.3 * np.random.default_rng(3).standard_normal(100)
     noisy = _rows(100, v_top=20.0, dt=0.1, mu=noise)  # strain 2, se ~ 0.03 > 0.01: on to the strain cap
-    assert windows.window_decision(noisy, frames=40, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
+    assert windows.window_decision(noisy, frames=40, elapsed_s=10.0, spinup_reason=1, rules=RULES)[0] == windows.CONTINUE
     capped = _rows(100, v_top=120.0, dt=0.1, mu=noise)  # strain 11.9 >= 10
-    assert windows.window_decision(capped, frames=40, spinup_reason=1, rules=RULES)[0] == 2
-    assert windows.window_decision(noisy, frames=10, spinup_reason=3, rules=RULES)[0] == 4  # after a spin-up without flow
+    assert windows.window_decision(capped, frames=40, elapsed_s=10.0, spinup_reason=1, rules=RULES)[0] == 2
+    # After a spin-up without flow: the window stops at its least length if it still does not
+    # flow (1e-4 /s x 500 s < 0.5), and goes on as any window if a flow started late (0.2 /s).
+    still = _rows(100, v_top=0.01, dt=1.0, mu=noise)
+    assert windows.window_decision(still, frames=10, elapsed_s=100.0, spinup_reason=3, rules=RULES)[0] == 4
+    assert windows.window_decision(noisy, frames=10, elapsed_s=10.0, spinup_reason=3, rules=RULES)[0] == windows.CONTINUE
 
 
 def test_one_row_per_frame_is_the_last_of_each_frame_interval():
@@ -187,10 +191,10 @@ def test_each_rule_ends_a_phase_exactly_at_its_limit():
     at = windows.Rules(mu_se_target=1.0, spinup_strain=strain, window_strain_min=strain, window_strain_max=strain,
                        min_frames=10, spinup_s=1e6, window_s=1e6)
     assert windows.spinup_decision(rows, 10.0, at)[0] == 1  # strain == spinup_strain is enough
-    assert windows.window_decision(rows, 64, 1, at)[0] == 2  # strain == window_strain_max ends it
-    se = windows.window_decision(rows, 64, 1, RULES)[2]
+    assert windows.window_decision(rows, 64, 64.0, 1, at)[0] == 2  # strain == window_strain_max ends it
+    se = windows.window_decision(rows, 64, 64.0, 1, RULES)[2]
     on_target = windows.Rules(**{**at.__dict__, "mu_se_target": se, "window_strain_max": 1e9})
-    assert windows.window_decision(rows, 64, 1, on_target)[0] == 1  # se == target is enough
+    assert windows.window_decision(rows, 64, 64.0, 1, on_target)[0] == 1  # se == target is enough
     # The no-flow test at its limit: 0.0625 / 16 s x (64 + 64) s = 0.5 exactly is a flow.
     powers = windows.Rules(0.01, 0.5, 1.0, 10.0, 10, spinup_s=64.0, window_s=64.0)
     assert not windows.no_flow(0.0625, 16.0, powers) and windows.no_flow(0.0624, 16.0, powers)
@@ -305,8 +309,8 @@ def test_the_callback_decides_on_rank_0_and_sets_the_same_variables_on_every_ran
 
 def test_the_callback_counts_time_and_frames_from_the_phase_s_start(tmp_path):
     """A spin-up from step 10 000 is 2 s old at step 10 200 (dt 0.01 s), not 202 s: too early for the
-    no-flow test (a quarter of 100 s); a window from step 10 000 after a spin-up without flow ends
-    once it holds stats.min_frames frames of 100 steps, at step 11 000, not before."""
+    no-flow test (a quarter of 100 s); a window from step 10 000 after a spin-up without flow, still
+    not flowing, ends once it holds stats.min_frames frames of 100 steps, at step 11 000, not before."""
     slow = _rows(20, v_top=1e-6, dt=0.1) | {"step": 10000 + 10.0 * np.arange(1, 21)}
     _write_timeseries(tmp_path / "timeseries.txt", slow, theta_index=0, phase=0)
     deck = dict(theta_index=0.0, phase=0.0, phase_start=10000.0, spinup_reason=0.0, n_frame=100.0, dt=0.01)
@@ -316,7 +320,7 @@ def test_the_callback_counts_time_and_frames_from_the_phase_s_start(tmp_path):
     for step, done in ((10900, False), (11000, True)):
         rows = _rows(100, v_top=1e-6, dt=0.1) | {"step": 10000 + 10.0 * np.arange(1, 101)}
         _write_timeseries(tmp_path / "timeseries.txt", rows, theta_index=0, phase=1)
-        lmp = _Lammps(**{**deck, "phase": 1.0, "spinup_reason": 3.0})
+        lmp = _Lammps(**{**deck, "phase": 1.0, "spinup_reason": 3.0, "dt": 0.1})  # 100 s at 10 frames
         windows.WindowStats(lmp, _Comm(), tmp_path, RULES)(None, step, 1, None, None, np.ones((1, 3)))
         assert ("phase_done" in lmp.set) is done and (lmp.set.get("end_reason") == 4.0) is done
 

@@ -252,13 +252,16 @@ def statistics_driven_section() -> list[str]:
         return []
     text = path.read_text().splitlines()
     headline = next((ln for ln in text if ln.startswith("**CPU saved")), None)
-    caveat = next((ln for ln in text if ln.startswith("Where the cell flows")), "")
+    caveat = next((ln for ln in text if ln.startswith("At 27-30 deg, where every run")), "")
     sweep = next((ln for ln in text if ln.startswith("The same floe sets and target through")), "")
+    # The findings under each headline: the points' (first) and the sweep's (second) paragraph.
+    findings = [ln for ln in text if ln.startswith("Simulated time per run")]
     return ["", "## Statistics-driven windows", "",
             "The `standard` level with windows that end once the block standard error of mu reaches the fixed "
             "windows' median (`stats.mu_se_target`, floerheo/windows.py), against its fixed windows on the same "
             "points and floe sets: " + (headline or "see the file") + " Per theta step, why each phase ended: "
-            "`statistics_driven.md` (`bench/accuracy/statistics_driven.py`).", "", caveat, "", sweep]
+            "`statistics_driven.md` (`bench/accuracy/statistics_driven.py`).", "", caveat, ""] + findings[:1] + [
+            "", sweep, ""] + findings[1:2]
 
 
 def sci(v, e):
