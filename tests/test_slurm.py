@@ -181,8 +181,9 @@ def test_two_rank_lammps_run_under_srun(tmp_path):
 
 
 def test_shear_job_past_its_time_limit_resumes_from_its_checkpoint(tmp_path):
-    """A wall shear run of ~1.5 min on an idle node (version A, 3 theta steps of 20 s + 1000 s)
-    with checkpoints every 6 s and a 1 min limit for its first job: SLURM ends it (TIMEOUT),
+    """A wall shear run of ~2.5 min on an idle 2-core node (version A, 3 theta steps of 20 s + 8000 s;
+    measured 49 s of LAMMPS loops at 2500 s, and with 1000 s it finished inside its 1 min limit when
+    the machine was idle) with checkpoints every 6 s and a 1 min limit for its first job: SLURM ends it (TIMEOUT),
     Snakemake submits it again (--retries 1) with 30 min, and that job resumes from the newest
     checkpoint and finishes. (A job that finishes just before its limit can still be ended by it
     while Snakemake stores its outputs; its retry then starts afresh, since a finished run keeps no
@@ -190,7 +191,7 @@ def test_shear_job_past_its_time_limit_resumes_from_its_checkpoint(tmp_path):
     config_file = tmp_path / "time_limit.yaml"
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["sweep"]["version"] = ["A"]
-    cfg["shear"]["window_s"] = 1000
+    cfg["shear"]["window_s"] = 8000
     cfg["run"] = {"checkpoint_minutes": 0.1}
     config_file.write_text(yaml.safe_dump(cfg))
     group = "alpha~1.5/beta~10/p~6000/version~A"
