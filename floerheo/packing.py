@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 
 @dataclass
@@ -146,6 +147,31 @@ def place_floes(radii_m: np.ndarray, concentration: float, rng: np.random.Genera
         dilations += 1
         grid, raster = rebuild(i)
     return Packing(x_m=x, y_m=y, r_m=r, box_side_m=box, concentration_target=concentration, dilations=dilations)
+
+
+def neighbour_pairs_per_floe(p: Packing, gap_m: float, gap_fraction: float = 0.0) -> float:
+    """Pairs of floes per floe whose surface gap is below ``gap_m`` + ``gap_fraction`` times their
+    centre distance (a compression by a factor s in length closes gaps up to (1 - s) times the
+    centre distance). Pairs are looked for between size classes a factor 2 apart, each against
+    the classes of larger floes, so a wide size span costs O(N log span), not O(N^2)."""
+    box = p.box_side_m
+    pts = np.c_[np.mod(p.x_m, box), np.mod(p.y_m, box)]
+    classes = np.floor(np.log2(p.r_m / p.r_m.min())).astype(int)
+    members = [np.flatnonzero(classes == c) for c in range(classes.max() + 1)]
+    trees = [cKDTree(pts[m], boxsize=box) if m.size else None for m in members]
+    pairs = 0
+    for ci, mi in enumerate(members):
+        for cj in range(ci, len(members)):
+            mj = members[cj]
+            if not mi.size or not mj.size:
+                continue
+            # Largest centre distance a pair of these classes can have and still count.
+            reach = (p.r_m[mi].max() + p.r_m[mj].max() + gap_m) / (1.0 - gap_fraction)
+            found = trees[ci].sparse_distance_matrix(trees[cj], reach, output_type="ndarray")
+            i, j, dist = mi[found["i"]], mj[found["j"]], found["v"]
+            keep = (dist - p.r_m[i] - p.r_m[j] < gap_m + gap_fraction * dist) & ((ci != cj) | (i < j))
+            pairs += int(keep.sum())
+    return pairs / p.r_m.size
 
 
 def min_gap_m(p: Packing) -> float:

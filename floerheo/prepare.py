@@ -20,11 +20,17 @@ from . import contact, fsd, lammps_data, packing
 from .lammps_run import INPUTS_DIR, run_deck, write_atomically
 
 
-def write_floe_set(cfg: dict, alpha: float, beta_m: float, floes_csv: str | Path, fsd_json: str | Path) -> dict:
-    t0 = time.perf_counter()
+def place_floe_set(cfg: dict, alpha: float, beta_m: float) -> tuple[fsd.FSDSummary, packing.Packing]:
+    """The floe set of (alpha, beta) drawn from the config's FSD and placed at random at the
+    initial concentration: what the 'floes' stage writes (the same seed, the same floes)."""
     radii, summary = fsd.floe_set_radii(cfg, alpha, beta_m)
     rng = np.random.default_rng([cfg["fsd"]["seed"], 7, int(round(alpha * 1000)), int(round(beta_m * 1000))])
-    pack = packing.place_floes(radii, cfg["preparation"]["concentration_initial"], rng)
+    return summary, packing.place_floes(radii, cfg["preparation"]["concentration_initial"], rng)
+
+
+def write_floe_set(cfg: dict, alpha: float, beta_m: float, floes_csv: str | Path, fsd_json: str | Path) -> dict:
+    t0 = time.perf_counter()
+    summary, pack = place_floe_set(cfg, alpha, beta_m)
     info = summary.as_dict()
     info.update(
         box_side_initial_m=pack.box_side_m,
@@ -33,7 +39,7 @@ def write_floe_set(cfg: dict, alpha: float, beta_m: float, floes_csv: str | Path
         box_side_final_m=float(np.sqrt(summary.total_area_m2 / cfg["preparation"]["concentration_final"])),
         placement_time_s=time.perf_counter() - t0,
     )
-    frame = pd.DataFrame({"id": np.arange(1, radii.size + 1), "x_m": pack.x_m, "y_m": pack.y_m, "r_m": pack.r_m})
+    frame = pd.DataFrame({"id": np.arange(1, pack.r_m.size + 1), "x_m": pack.x_m, "y_m": pack.y_m, "r_m": pack.r_m})
     write_atomically(floes_csv, frame.to_csv(index=False, float_format="%.10g"))
     write_atomically(fsd_json, json.dumps(info, indent=2))
     return info

@@ -74,3 +74,36 @@ def test_overlap_search_looks_at_a_bounded_number_of_floes(monkeypatch):
         mean_compared.append(np.mean(found))
         assert np.mean(found) < 0.05 * r.size
     assert mean_compared[1] < 1.5 * mean_compared[0], mean_compared
+
+
+def _pairs_brute_force(p, gap_m, gap_fraction):
+    """Pairs with surface gap < gap_m + gap_fraction x centre distance, all N^2 pairs looked at."""
+    dx = p.x_m[:, None] - p.x_m[None, :]
+    dy = p.y_m[:, None] - p.y_m[None, :]
+    dx -= p.box_side_m * np.round(dx / p.box_side_m)
+    dy -= p.box_side_m * np.round(dy / p.box_side_m)
+    dist = np.hypot(dx, dy)
+    close = dist - (p.r_m[:, None] + p.r_m[None, :]) < gap_m + gap_fraction * dist
+    return np.triu(close, k=1).sum() / p.r_m.size
+
+
+@pytest.mark.parametrize("gap_m, gap_fraction", [(0.0, 0.0), (1.0, 0.0), (1.0, 0.028), (0.0, 0.1)])
+def test_neighbour_pairs_of_a_wide_fsd_equal_the_all_pairs_count(gap_m, gap_fraction):
+    p = packing.place_floes(_radii(300.0**2), 0.85, np.random.default_rng(3))
+    assert p.r_m.max() / p.r_m.min() > 16  # several size classes, searched class against class
+    assert packing.neighbour_pairs_per_floe(p, gap_m, gap_fraction) == _pairs_brute_force(p, gap_m, gap_fraction)
+
+
+def test_neighbour_pairs_of_a_square_lattice():
+    """Equal discs of radius 1 m on a periodic square lattice of spacing 2.5 m (gap 0.5 m): four
+    neighbours each, two pairs per floe, once the gap counts, across the periodic boundary too."""
+    n = 6
+    x, y = np.meshgrid(np.arange(n) * 2.5, np.arange(n) * 2.5)
+    p = packing.Packing(x_m=x.ravel(), y_m=y.ravel(), r_m=np.ones(n * n), box_side_m=n * 2.5,
+                        concentration_target=0.5, dilations=0)
+    assert packing.neighbour_pairs_per_floe(p, 0.4) == 0.0
+    assert packing.neighbour_pairs_per_floe(p, 0.6) == 2.0
+    assert packing.neighbour_pairs_per_floe(p, 0.0, gap_fraction=0.21) == 2.0  # 0.5 < 0.21 x 2.5
+    assert packing.neighbour_pairs_per_floe(p, 0.0, gap_fraction=0.19) == 0.0
+    # diagonal neighbours at 2.5 sqrt(2) m (gap 1.54 m) count from gap 1.54 m: four pairs per floe
+    assert packing.neighbour_pairs_per_floe(p, 1.6) == 4.0
