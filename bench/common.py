@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import os
 import re
 import time
 from pathlib import Path
@@ -51,6 +52,23 @@ def loop_cpu_seconds(log_text: str) -> list[tuple[float, int]]:
     LAMMPS printed after it (on a shared machine the wall time counts other jobs' turns too)."""
     return [(float(m.group(1)) * float(m.group(3)) / 100.0, int(m.group(2))) for m in re.finditer(
         r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps.*\n(?:(?!Loop time).*\n)*?([0-9.]+)% CPU use", log_text)]
+
+
+def neighbours_per_floe(log_text: str) -> float | None:
+    """Neighbour pairs per floe of a LAMMPS log's loops ('Ave neighs/atom' of a half list after
+    each loop), weighted by the loops' time steps; None without any."""
+    pairs = [(int(m.group(1)), float(m.group(2))) for m in re.finditer(
+        r"Loop time of [0-9.eE+-]+ on \d+ procs for (\d+) steps.*\n(?:(?!Loop time).*\n)*?Ave neighs/atom = ([0-9.eE+-]+)",
+        log_text)]
+    steps = sum(n for n, _ in pairs)
+    return sum(n * k for n, k in pairs) / steps if steps else None
+
+
+def host() -> str:
+    """The CPU model and core count of this machine (timings compare only on one host)."""
+    model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                  if line.startswith("model name")), "unknown CPU")
+    return f"{model}, {os.cpu_count()} cores"
 
 
 def cpu_seconds(log_text: str) -> float:

@@ -5,30 +5,42 @@ per floe and time step; groups whose shear job outlasts the SLURM profile's time
 are flagged: they reach the limit, and finish from their checkpoint when submitted again
 (floerheo/checkpoint.py).
 
-The cost per floe-step: the wall cell's measured core-time per floe-step (bench/throughput,
-one core, `neighbor multi`) falls from 93 ns at 536 floes to 65 ns at 31 601 with
-`pair_style granular`, interpolated here in log(floes), 1.9x less with the default `floe2d`;
-the Lees-Edwards cell costs LEES_EDWARDS_COST_FACTOR times that. bench/plan/README.md compares
-the plan with the LAMMPS loops of finished runs, group by group (the demo's and the published
-size's).
+The cost per floe-step of the wall cell (one core, the default floe2d pair style) is
+
+    ns per floe-step = STEP_NS / N + FLOE_NS + NEIGHBOUR_NS * k
+
+with N the floes and k the neighbour pairs per floe: a per-step overhead (the rigid top body,
+the guard, the variables of the forcing), the per-floe work (integration, communication) and
+the contact law's work per neighbour pair. k is what sets a pack apart: the published sets'
+wide size span leaves most small floes in the pores of large ones (0.75 neighbour pairs per
+floe at 857 floes) where the demo's narrow sets touch all round (2.0). It is estimated before
+anything runs from each floe set's own random placement (the floes stage's, floerheo/prepare.py):
+pairs within the neighbour skin of touching once the compression to the final concentration has
+closed the gaps. The constants were fitted on run groups measured together on one machine
+(bench/plan/README.md, which also tests them on groups left out of the fit); `pair_style granular`
+costs FLOE2D_SPEEDUP times more, the Lees-Edwards cell LEES_EDWARDS_COST_FACTOR times more.
 """
 
 from __future__ import annotations
 
+import functools
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import yaml
 
-from . import config, preflight
+from . import config, packing, preflight, prepare
 
-# Core-time per floe and time step [ns] of the wall cell with pair_style granular against the
-# floes of the pack (bench/throughput/README.md, neighbor multi, one rank), and how much faster
-# the default cell (floe2d, forcing as numbers, no enforce2d) runs: 1.94-1.95x in core-time on
-# 536 and 1 864 floes (bench/throughput/README.md, engines.json).
-NS_PER_FLOE_STEP_GRANULAR = ((536, 93.3), (9049, 82.4), (31601, 65.4))
+# The wall cell's cost model (module docstring), fitted by bench/plan/validate.py on the run
+# groups of bench/plan/measure.py (demo and published size, 89-2 443 floes, both cores busy):
+# STEP_NS [ns per step], FLOE_NS [ns per floe-step], NEIGHBOUR_NS [ns per neighbour pair-step].
+STEP_NS = 1899.0
+FLOE_NS = 18.74
+NEIGHBOUR_NS = 23.48
+# pair_style granular against the default floe2d: 1.94-1.95x in core-time on 536 and 1 864
+# floes (bench/throughput/README.md, engines.json).
 FLOE2D_SPEEDUP = 1.9
 # The Lees-Edwards cell's core-time per floe-step against the wall cell's: 2.13-2.56x, median
 # 2.2, on the demo's 8 Lees-Edwards runs (210-536 floes, target I 0.05-2; bench/plan/README.md).
@@ -40,14 +52,36 @@ FLOE2D_SPEEDUP = 1.9
 LEES_EDWARDS_COST_FACTOR = 2.2
 
 
-def ns_per_floe_step(n_floes: int, contact_pair: str, shear_mode: str = "wall") -> float:
-    """Planned core-time per floe and time step [ns]: the wall cell's, linear in log(floes)
-    between the measured packs and their end values beyond them, times
-    LEES_EDWARDS_COST_FACTOR for the Lees-Edwards cell."""
-    n, ns = zip(*NS_PER_FLOE_STEP_GRANULAR)
-    granular = float(np.interp(np.log(n_floes), np.log(n), ns))
-    wall = granular / FLOE2D_SPEEDUP if contact_pair == "floe2d" else granular
+def ns_per_floe_step(n_floes: int, neighbours_per_floe: float, contact_pair: str,
+                     shear_mode: str = "wall") -> float:
+    """Planned core-time per floe and time step [ns] of a pack of ``n_floes`` floes with
+    ``neighbours_per_floe`` neighbour pairs per floe (module docstring)."""
+    wall = STEP_NS / n_floes + FLOE_NS + NEIGHBOUR_NS * neighbours_per_floe
+    wall *= FLOE2D_SPEEDUP if contact_pair != "floe2d" else 1.0
     return wall * (LEES_EDWARDS_COST_FACTOR if shear_mode == "lees_edwards" else 1.0)
+
+
+def neighbours_per_floe(cfg: dict, alpha: float, beta_m: float) -> float:
+    """Estimated neighbour pairs per floe of floe set (alpha, beta) in the shear cell: pairs of its
+    random placement (floerheo/prepare.py, the floes stage's) closer than the neighbour skin once
+    the compression from the placement's concentration c_0 (preparation.concentration_initial,
+    less where the placement had to dilate) to preparation.concentration_final c_1 has closed
+    their gaps by 1 - sqrt(c_0 / c_1) of their centre distance."""
+    prep = cfg["preparation"]
+    return _neighbours_per_floe(json.dumps(cfg["fsd"], sort_keys=True), prep["concentration_initial"],
+                                prep["concentration_final"], cfg["numerics"]["skin_d_min"], alpha, beta_m)
+
+
+@functools.lru_cache(maxsize=None)
+def _neighbours_per_floe(fsd_json: str, c_initial: float, c_final: float, skin_d_min: float, alpha: float,
+                         beta_m: float) -> float:
+    cfg = {"fsd": json.loads(fsd_json),
+           "preparation": {"concentration_initial": c_initial, "concentration_final": c_final}}
+    _, pack = prepare.place_floe_set(cfg, alpha, beta_m)
+    return packing.neighbour_pairs_per_floe(pack, skin_d_min * 2.0 * pack.r_m.min(),
+                                            1.0 - math.sqrt(pack.concentration / c_final))
+
+
 DEFAULT_PROFILE = Path(__file__).resolve().parent.parent / "profiles" / "slurm"
 
 
@@ -59,6 +93,7 @@ class GroupPlan:
     pressure_Pa: float
     version: str
     n_floes: int
+    neighbours_per_floe: float  # estimated neighbour pairs per floe (neighbours_per_floe)
     shear_steps: float
     core_hours: float
     wall_hours: float  # at run.mpi_tasks ranks, scaling perfectly
@@ -98,13 +133,14 @@ def plan(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> list[GroupP
         est = preflight.assess(mcfg)
         limit = time_limit_minutes(profile, f"shear_{mode}") if profile else None
         for run in est.runs:
-            ns = ns_per_floe_step(run.floe_set.n_floes, mcfg["numerics"]["contact_pair"], mode)
+            k = neighbours_per_floe(mcfg, run.floe_set.alpha, run.floe_set.beta_m)
+            ns = ns_per_floe_step(run.floe_set.n_floes, k, mcfg["numerics"]["contact_pair"], mode)
             core_h = run.shear_steps * run.floe_set.n_floes * ns * 1e-9 / 3600.0
             wall_h = core_h / ranks
             for version in dict.fromkeys(cfg["sweep"]["version"]):
                 out.append(GroupPlan(
                     mode=mode, alpha=run.floe_set.alpha, beta_m=run.floe_set.beta_m, pressure_Pa=run.pressure_Pa,
-                    version=version, n_floes=run.floe_set.n_floes, shear_steps=run.shear_steps, core_hours=core_h,
+                    version=version, n_floes=run.floe_set.n_floes, neighbours_per_floe=k, shear_steps=run.shear_steps, core_hours=core_h,
                     wall_hours=wall_h, disk=run.disk,
                     submissions=max(1, math.ceil(wall_h * 60.0 / limit)) if limit else 1))
     return out
@@ -132,11 +168,11 @@ def report(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> str:
     """The plan as text: a line per run group, totals, and the groups beyond the time limit."""
     groups = plan(cfg, profile)
     ranks = cfg["run"]["mpi_tasks"]
-    lines = [f"plan of results/{cfg['name']}/: {len(groups)} shear runs at {ranks} MPI rank(s); cost "
-             f"{NS_PER_FLOE_STEP_GRANULAR[-1][1]:g}-{NS_PER_FLOE_STEP_GRANULAR[0][1]:g} ns per floe-step "
-             f"(granular; floe2d {FLOE2D_SPEEDUP:g}x faster; the Lees-Edwards cell {LEES_EDWARDS_COST_FACTOR:g}x the "
-             "wall cell's; measured against runs in bench/plan)",
-             f"{'mode':<13}{'alpha':>6}{'beta_m':>8}{'p_Pa':>9}{'ver':>4}{'floes':>8}{'steps':>10}"
+    lines = [f"plan of results/{cfg['name']}/: {len(groups)} shear runs at {ranks} MPI rank(s); cost per "
+             f"floe-step {STEP_NS:.4g} ns / floes + {FLOE_NS:.3g} ns + {NEIGHBOUR_NS:.3g} ns x neighbour pairs per "
+             f"floe (floe2d, wall cell; granular {FLOE2D_SPEEDUP:g}x, the Lees-Edwards cell "
+             f"{LEES_EDWARDS_COST_FACTOR:g}x; fitted and tested on measured runs in bench/plan)",
+             f"{'mode':<13}{'alpha':>6}{'beta_m':>8}{'p_Pa':>9}{'ver':>4}{'floes':>8}{'nbrs':>6}{'steps':>10}"
              f"{'core_h':>10}{'wall_h':>9}{'disk_MB':>10}  note"]
     for mode in config.shear_modes(cfg):
         limit = time_limit_minutes(profile, f"shear_{mode}") if profile else None
@@ -144,7 +180,7 @@ def report(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> str:
             note = (f"beyond the {limit:g} min limit: {g.submissions} submissions (resumes from its checkpoint)"
                     if g.submissions > 1 else "")
             lines.append(f"{g.mode:<13}{g.alpha:>6g}{g.beta_m:>8g}{g.pressure_Pa:>9g}{g.version:>4}{g.n_floes:>8d}"
-                         f"{g.shear_steps:>10.3g}{g.core_hours:>10.3g}{g.wall_hours:>9.3g}"
+                         f"{g.neighbours_per_floe:>6.2f}{g.shear_steps:>10.3g}{g.core_hours:>10.3g}{g.wall_hours:>9.3g}"
                          f"{g.disk_bytes / 1e6:>10.3g}  {note}".rstrip())
     over = [g for g in groups if g.submissions > 1]
     lines.append(f"total: {sum(g.core_hours for g in groups):.4g} core-hours, the longest run "

@@ -66,7 +66,12 @@ def draw(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict) -> None:
         stages.plot(tables, {key: FIGURES / f"{name}_version_{v}.png" for key, name in FIGURE_SET.items()})
 
 
-def group_table(records: pd.DataFrame, rows: pd.DataFrame) -> list[str]:
+def _path(r) -> str:
+    return group_path(r.alpha, r.beta_m, r.pressure_Pa, r.version)
+
+
+def group_table(records: pd.DataFrame, rows: pd.DataFrame, plans: dict) -> list[str]:
+    """A row per finished group; planned: `floerheo plan` as it is now (``plans``, by group path)."""
     out = ["| alpha | beta [m] | p [Pa] | version | floes | theta steps | steady, flowing, usable | quasi-static | "
            "not usable | shear CPU s | planned core-h | measured / planned |",
            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -76,7 +81,7 @@ def group_table(records: pd.DataFrame, rows: pd.DataFrame) -> list[str]:
         flowing = int((d.usable & d.steady & ~d.quasi_static).sum())
         out.append(f"| {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | {r.version} | {r.n_floes} | {len(d)} | "
                    f"{flowing} | {int(d.quasi_static.sum())} | {int((~d.usable).sum())} | {r.shear_cpu_s:.0f} | "
-                   f"{r.planned_core_hours:.3f} | {r.measured_over_planned:.2f} |")
+                   f"{plans[_path(r)]:.3f} | {r.shear_cpu_s / 3600 / plans[_path(r)]:.2f} |")
     return out
 
 
@@ -165,11 +170,15 @@ def main() -> None:
         lines += [f"**Finished**: {len(records)} of {len(records) + len(todo)} run groups; CPU spent: "
                   f"{records.shear_cpu_s.sum() / 3600:.2f} h shear, {prepare_cpu / 3600:.2f} h preparation "
                   f"({records[['alpha', 'beta_m']].drop_duplicates().shape[0]} floe sets).", ""]
-        lines += group_table(records, rows) + [""]
-        ratio = records.measured_over_planned
-        lines += [f"The plan (`floerheo plan`) against the measured shear CPU time: {ratio.min():.2f}-"
+        plans = {group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version): g.core_hours for g in planned(cfg)}
+        lines += group_table(records, rows, plans) + [""]
+        planned_h = pd.Series([plans[_path(r)] for _, r in records.iterrows()], index=records.index)
+        ratio = records.shear_cpu_s / 3600 / planned_h
+        lines += [f"The plan (`floerheo plan` as it is now) against the measured shear CPU time: {ratio.min():.2f}-"
                   f"{ratio.max():.2f} x (median {ratio.median():.2f}) on {len(records)} groups of "
-                  f"{records.n_floes.min()}-{records.n_floes.max()} floes.", ""]
+                  f"{records.n_floes.min()}-{records.n_floes.max()} floes, measured over several sittings with "
+                  "the machine's other core busy or not; `bench/plan/README.md` fits and tests the plan's cost "
+                  "model on groups measured together.", ""]
         fitted = fits(cfg, rows)
         draw(rows, profiles, fitted)
         lines += ["## Fits (the finished groups' rows)", ""] + fit_lines(fitted) + [""]

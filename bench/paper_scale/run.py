@@ -29,7 +29,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import REPO, loop_cpu_seconds  # noqa: E402
+from common import REPO, host, loop_cpu_seconds, neighbours_per_floe  # noqa: E402
 
 from floerheo import config, plan  # noqa: E402
 
@@ -38,9 +38,11 @@ WORK = HERE / "work"
 RESULTS = HERE / "results"
 MODE = "wall"
 # (alpha, beta [m], p [Pa]) of the issue's wall-cell runs, versions A and B each: every set at
-# 6 kPa, and alpha 1.4 also at 0.6 and 60 kPa.
+# 6 kPa, and alpha 1.4 also at 0.6 and 60 kPa; and the next set the plan shows fits, alpha 1.4 /
+# beta 20 m (9 049 floes), at its cheapest pressure.
 GROUPS = ([(a, b, 6000.0) for a in (1.0, 1.4) for b in (50.0, 100.0, 200.0)]
-          + [(1.4, b, p) for b in (50.0, 100.0, 200.0) for p in (600.0, 60000.0)])
+          + [(1.4, b, p) for b in (50.0, 100.0, 200.0) for p in (600.0, 60000.0)]
+          + [(1.4, 20.0, 600.0)])
 RECORD = "run.json"
 
 
@@ -100,6 +102,9 @@ def run_group(cfg: dict, g: plan.GroupPlan, cores: int, config_path: Path = CONF
               "n_floes": g.n_floes, "shear_steps": steps, "shear_steps_planned": g.shear_steps,
               "shear_cpu_s": shear_cpu, "prepare_cpu_s": sum(t for t, _ in loop_cpu_seconds(prepare_log)),
               "planned_core_hours": g.core_hours, "workflow_wall_s": wall_s, "cores": cores,
+              "neighbours_per_floe": neighbours_per_floe(shear_log), "host": host(),
+              "load_average_1min_end": os.getloadavg()[0],
+              "date_utc": time.strftime("%Y-%m-%d", time.gmtime()),
               "measured_over_planned": shear_cpu / 3600.0 / g.core_hours if g.core_hours else None}
     (dest / RECORD).write_text(json.dumps(record, indent=2) + "\n")
     return record
@@ -111,15 +116,23 @@ def main() -> None:
     ap.add_argument("--max-core-hours", type=float, default=None,
                     help="only groups the plan predicts below this many core-hours")
     ap.add_argument("--cores", type=int, default=1, help="cores (and so LAMMPS jobs) the workflow may use")
+    ap.add_argument("--set", nargs=3, type=float, metavar=("ALPHA", "BETA_M", "P_PA"), default=None,
+                    help="only the run groups of this floe set and pressure")
+    ap.add_argument("--version", choices=("A", "B"), default=None, help="only the run groups of this version")
+    ap.add_argument("--work", type=Path, default=WORK,
+                    help="the Snakemake working directory (default work/; another lets a second sitting run "
+                         "beside one that holds work/'s lock)")
     args = ap.parse_args()
     cfg = config.load(CONFIG)
     todo = [g for g in planned(cfg) if not done(g)
-            and (args.max_core_hours is None or g.core_hours <= args.max_core_hours)]
+            and (args.max_core_hours is None or g.core_hours <= args.max_core_hours)
+            and (args.set is None or (g.alpha, g.beta_m, g.pressure_Pa) == tuple(args.set))
+            and (args.version is None or g.version == args.version)]
     print(f"{len(todo)} run groups to do ({sum(g.core_hours for g in todo):.2f} core-hours planned)", flush=True)
     for g in todo[:args.groups]:
         print(f"{group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)}: {g.n_floes} floes, "
               f"{g.core_hours:.3f} core-hours planned ...", flush=True)
-        rec = run_group(cfg, g, args.cores)
+        rec = run_group(cfg, g, args.cores, work=args.work)
         print(f"  shear {rec['shear_cpu_s']:.0f} CPU s ({rec['measured_over_planned']:.2f} x planned), "
               f"prepare {rec['prepare_cpu_s']:.0f} CPU s, workflow {rec['workflow_wall_s']:.0f} s", flush=True)
 

@@ -1,14 +1,15 @@
-"""Does `floerheo plan` predict what shear runs cost? Its time steps and core-hours per run group
-against the LAMMPS loops of runs that were made: a finished demo results folder (both shear
-modes, config/config.yaml) and the finished groups of bench/paper_scale (the published size).
-No new runs: every number comes from the runs' own log.lammps.
+"""Does `floerheo plan` predict what shear runs cost? Its cost model (floerheo/plan.py:
+STEP_NS / N + FLOE_NS + NEIGHBOUR_NS k per floe-step, k the plan's estimate of neighbour pairs
+per floe) fitted on the run groups bench/plan/measure.py measured together, tested on each of
+them left out of the fit in turn, on the bench/paper_scale groups measured beside them and not
+fitted (the 9 049-floe set: beyond the fitted sizes), and compared with runs of earlier sittings.
+No new runs: every number comes from the runs' own log.lammps, through their run.json records.
 
-    .venv/bin/python bench/plan/validate.py [--demo results/default --demo-label TEXT]   (make bench-plan)
+    .venv/bin/python bench/plan/validate.py        (make bench-plan)
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -19,99 +20,167 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import REPO, loop_cpu_seconds, write_markdown  # noqa: E402
+from common import REPO, write_markdown  # noqa: E402
 
 from floerheo import config, plan  # noqa: E402
 
 PAPER_SCALE = REPO / "bench" / "paper_scale"
+CONFIGS = {"default": REPO / "config" / "config.yaml", "paper_scale": PAPER_SCALE / "config.yaml"}
+# Demo runs of an earlier sitting (wall and Lees-Edwards; a fresh clone's `make demo` at commit
+# 1089887, their log.lammps CPU time), kept for the comparison across sittings.
+EARLIER_DEMO = HERE / "earlier_demo_runs.csv"
 # A planned core-hour figure counts as validated within this fraction of the measured one.
 TOLERANCE = 0.25
 
 
-def measured(log_path: Path) -> tuple[float, int]:
-    """CPU seconds and time steps of every loop of a LAMMPS log."""
-    loops = loop_cpu_seconds(log_path.read_text())
-    return sum(t for t, _ in loops), sum(n for _, n in loops)
-
-
-def demo_rows(cfg_path: Path, results: Path) -> list[dict]:
-    cfg = config.load(cfg_path)
+def _record_rows() -> list[dict]:
     rows = []
-    for g in plan.plan(cfg, profile=None):
-        group = f"alpha~{g.alpha:g}/beta~{g.beta_m:g}/p~{g.pressure_Pa:g}/version~{g.version}"
-        log = results / "shear" / f"mode~{g.mode}" / group / "log.lammps"
-        if log.exists():
-            cpu, steps = measured(log)
-            rows.append(_row("demo (config/config.yaml)", g, cpu, steps))
-    return rows
-
-
-def paper_scale_rows() -> list[dict]:
-    cfg = config.load(PAPER_SCALE / "config.yaml")
-    plans = {(g.mode, g.alpha, g.beta_m, g.pressure_Pa, g.version): g for g in plan.plan(cfg, profile=None)}
-    rows = []
+    for path in sorted((HERE / "results").glob("*/**/run.json")):
+        r = json.loads(path.read_text())
+        rows.append({**r, "config": path.relative_to(HERE / "results").parts[0], "role": "fit"})
     for path in sorted((PAPER_SCALE / "results").glob("**/run.json")):
         r = json.loads(path.read_text())
-        g = plans[(r["mode"], r["alpha"], r["beta_m"], r["pressure_Pa"], r["version"])]
-        rows.append(_row("published size (bench/paper_scale)", g, r["shear_cpu_s"], r["shear_steps"]))
+        # Records made since groups carry their machine were measured beside the fitted ones.
+        rows.append({**r, "config": "paper_scale", "role": "not fitted" if "host" in r else "earlier sitting"})
+    for r in pd.read_csv(EARLIER_DEMO).to_dict("records"):
+        rows.append({**r, "config": "default", "role": "earlier sitting"})
     return rows
 
 
-def _row(source: str, g: plan.GroupPlan, cpu_s: float, steps: int) -> dict:
-    return {"source": source, "mode": g.mode, "alpha": g.alpha, "beta_m": g.beta_m, "pressure_Pa": g.pressure_Pa,
-            "version": g.version, "n_floes": g.n_floes, "steps_planned": g.shear_steps, "steps_measured": steps,
-            "core_h_planned": g.core_hours, "core_h_measured": cpu_s / 3600.0,
-            "measured_over_planned": cpu_s / 3600.0 / g.core_hours,
-            "ns_per_floe_step_measured": cpu_s * 1e9 / (steps * g.n_floes)}
+def measured_groups() -> pd.DataFrame:
+    """One row per measured run group: floes, the plan's neighbour estimate, measured ns per floe-step."""
+    cfgs = {name: config.load(path) for name, path in CONFIGS.items()}
+    rows = []
+    for r in _record_rows():
+        cfg = config.for_mode(cfgs[r["config"]], r["mode"])
+        rows.append({"role": r["role"], "config": r["config"], "mode": r["mode"], "alpha": r["alpha"],
+                     "beta_m": r["beta_m"], "pressure_Pa": r["pressure_Pa"], "version": r["version"],
+                     "n_floes": int(r["n_floes"]), "steps": int(r["shear_steps"]), "cpu_s": float(r["shear_cpu_s"]),
+                     "neighbours_planned": plan.neighbours_per_floe(cfg, r["alpha"], r["beta_m"]),
+                     "neighbours_measured": r.get("neighbours_per_floe"),
+                     "contact_pair": cfg["numerics"]["contact_pair"], "host": r.get("host")})
+    df = pd.DataFrame(rows)
+    df["ns_per_floe_step"] = df.cpu_s * 1e9 / (df.steps * df.n_floes)
+    return df
 
 
-def report(df: pd.DataFrame, demo_label: str) -> list[str]:
-    within = (df.measured_over_planned - 1).abs() <= TOLERANCE
+def fit(df: pd.DataFrame) -> np.ndarray:
+    """(STEP_NS, FLOE_NS, NEIGHBOUR_NS) minimising the relative misfit of the wall rows' ns per floe-step."""
+    y = df.ns_per_floe_step.to_numpy()
+    design = np.c_[1.0 / df.n_floes, np.ones(len(df)), df.neighbours_planned] / y[:, None]
+    coef, *_ = np.linalg.lstsq(design, np.ones(len(df)), rcond=None)
+    return coef
+
+
+def model_ns(coef, df: pd.DataFrame) -> np.ndarray:
+    return (coef[0] / df.n_floes + coef[1] + coef[2] * df.neighbours_planned).to_numpy()
+
+
+def leave_one_set_out(df: pd.DataFrame) -> np.ndarray:
+    """Each row predicted by the fit to the rows of the other floe sets."""
+    out = np.empty(len(df))
+    keys = list(zip(df.config, df.alpha, df.beta_m))
+    for i, key in enumerate(keys):
+        others = df[[k != key for k in keys]]
+        out[i] = model_ns(fit(others), df.iloc[[i]])[0]
+    return out
+
+
+def planned_ns(df: pd.DataFrame) -> np.ndarray:
+    """ns per floe-step of floerheo/plan.py as committed (its constants)."""
+    return np.array([plan.ns_per_floe_step(r.n_floes, r.neighbours_planned, r.contact_pair, r["mode"])
+                     for _, r in df.iterrows()])
+
+
+def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
+    used = np.array([plan.STEP_NS, plan.FLOE_NS, plan.NEIGHBOUR_NS])
+    fitted = df[df.role == "fit"]
+    host = ", ".join(sorted({h for h in df.get("host", pd.Series(dtype=str)).dropna()})) or "this machine"
     lines = ["# `floerheo plan` against measured runs", "",
-             "Made by `make bench-plan` (`.venv/bin/python bench/plan/validate.py --demo DIR`, DIR " + demo_label
-             + ") from "
-             "the runs' own `log.lammps` (CPU s = each loop's time times the CPU use LAMMPS printed): the demo's "
-             "shear runs (a `make demo` results folder, both shear modes) and the finished run groups of "
-             "`bench/paper_scale` (the published size, `standard` level). No new runs. A group is within when "
-             f"its planned core-hours are within {TOLERANCE:.0%} of the measured. The wall cell's cost comes from "
-             "`bench/throughput` (other packs, other runs): its rows test a prediction. The Lees-Edwards cell's "
-             "factor (`plan.LEES_EDWARDS_COST_FACTOR`) was read off the demo's Lees-Edwards rows below, so those "
-             "rows show the factor's spread, not an independent test.", "",
-             f"**{int(within.sum())} of {len(df)} run groups within {TOLERANCE:.0%}**; measured / planned per "
-             "source and shear mode:", "",
-             "| source | shear mode | groups | floes | measured / planned: min | median | max | within |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for (src, mode), d in df.groupby(["source", "mode"], sort=False):
+             "Made by `make bench-plan` (`.venv/bin/python bench/plan/validate.py`) from run groups measured by "
+             "`.venv/bin/python bench/plan/measure.py` (demo and published-size groups, one sitting, both cores "
+             "busy: one group of it beside one of `bench/paper_scale`, as a `--cores 2` sweep runs) and the run "
+             "groups of `bench/paper_scale`; every CPU time is the runs' own `log.lammps` (each loop's time times "
+             "the CPU use LAMMPS printed). No new runs.", "",
+             "## The cost model", "",
+             "Core-time per floe and time step of the wall cell (`floerheo/plan.py`, floe2d, one rank): "
+             "`STEP_NS / N + FLOE_NS + NEIGHBOUR_NS k`, N the floes, k the neighbour pairs per floe. The plan "
+             "estimates k before anything runs, from each floe set's random placement (the floes stage's): pairs "
+             "within the neighbour skin once the compression from the placement's concentration c_0 to the final "
+             "c_1 has closed gaps by 1 - sqrt(c_0 / c_1) of their centre distance. The fit minimises the "
+             "relative misfit over "
+             f"the {len(fitted)} groups of `bench/plan/results` ({fitted.n_floes.min()}-{fitted.n_floes.max()} "
+             f"floes, k {fitted.neighbours_planned.min():.2f}-{fitted.neighbours_planned.max():.2f}):", "",
+             "| constant | fitted | in floerheo/plan.py |", "| --- | --- | --- |",
+             f"| STEP_NS [ns per step] | {coef[0]:.4g} | {used[0]:.4g} |",
+             f"| FLOE_NS [ns per floe-step] | {coef[1]:.4g} | {used[1]:.4g} |",
+             f"| NEIGHBOUR_NS [ns per neighbour pair-step] | {coef[2]:.4g} | {used[2]:.4g} |", ""]
+    if not np.allclose(coef, used, rtol=0.01, atol=0.05):
+        lines += ["**floerheo/plan.py's constants are not this fit's: update them.**", ""]
+    lines += [f"Measured on: {host}. The plan's k against LAMMPS's own count in the shear runs (`Ave neighs/atom`, "
+              "half list, step-weighted over the run): "
+              + ", ".join(f"{r.neighbours_planned:.2f} / {r.neighbours_measured:.2f}"
+                          for _, r in df[df.neighbours_measured.notna()].drop_duplicates(
+                              ["config", "alpha", "beta_m"]).iterrows())
+              + " (planned / measured, one per floe set): the cost is fitted on the plan's estimate, so its "
+              "bias is inside the constants.", ""]
+    within = (df.measured_over_planned - 1).abs() <= TOLERANCE
+    lines += [f"## Planned against measured: {int(within.sum())} of {len(df)} run groups within {TOLERANCE:.0%}", "",
+              "measured / planned core-hours with the committed constants; for the fitted groups also the "
+              "prediction of the fit without the group's floe set (leave one set out):", "",
+              "| groups | shear mode | groups | floes | measured / planned: min | median | max | within | "
+              "leave one set out: min | max | within |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for (role, mode), d in df.groupby(["role", "mode"], sort=False):
         r = d.measured_over_planned
-        lines.append(f"| {src} | {mode} | {len(d)} | {d.n_floes.min()}-{d.n_floes.max()} | {r.min():.2f} | "
-                     f"{r.median():.2f} | {r.max():.2f} | {int(((r - 1).abs() <= TOLERANCE).sum())} of {len(d)} |")
-    steps = df.steps_measured / df.steps_planned
-    lines += ["", f"Time steps, measured / planned: {steps.min():.4f}-{steps.max():.4f} (the plan takes them from "
-              "the pre-flight's draw of each floe set and its dt): the cost per floe-step is what the plan can miss.",
-              "",
-              "| source | mode | alpha | beta [m] | p [Pa] | version | floes | steps planned | steps measured | "
-              "core-h planned | core-h measured | measured / planned | ns / floe-step measured |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        loo = d.measured_over_loo.dropna()
+        loo_cells = (f"{loo.min():.2f} | {loo.max():.2f} | {int(((loo - 1).abs() <= TOLERANCE).sum())} of {len(loo)}"
+                     if len(loo) else "- | - | -")
+        lines.append(f"| {role} | {mode} | {len(d)} | {d.n_floes.min()}-{d.n_floes.max()} | {r.min():.2f} | "
+                     f"{r.median():.2f} | {r.max():.2f} | {int(((r - 1).abs() <= TOLERANCE).sum())} of {len(d)} | "
+                     f"{loo_cells} |")
+    lines += ["", "## Across sittings", "",
+              "The same run groups (version A) in the fit's sitting and an earlier one: ns per floe-step and their "
+              "ratio. The machine's load and state change the cost per floe-step by as much as the model's terms "
+              "do (the fit's demo groups ran while other jobs also shared the two cores at times): the earlier "
+              "sitting's wall rows fitted on their own (the same model) give STEP_NS, FLOE_NS, NEIGHBOUR_NS = "
+              f"{', '.join(f'{c:.4g}' for c in earlier_coef)} and that fit predicts them at "
+              f"{earlier_ratio.min():.2f}-{earlier_ratio.max():.2f}x measured / fitted.", "",
+              "| config | alpha | beta [m] | p [Pa] | floes | ns / floe-step, fit's sitting | earlier sitting | ratio |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    keys = ["config", "mode", "alpha", "beta_m", "pressure_Pa", "version"]
+    both = fitted.merge(df[df.role == "earlier sitting"], on=keys, suffixes=("", "_earlier"))
+    for _, r in both.iterrows():
+        lines.append(f"| {r.config} | {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | {r.n_floes} | "
+                     f"{r.ns_per_floe_step:.1f} | {r.ns_per_floe_step_earlier:.1f} | "
+                     f"{r.ns_per_floe_step / r.ns_per_floe_step_earlier:.2f} |")
+    lines += ["", "| groups | config | mode | alpha | beta [m] | p [Pa] | version | floes | k planned | k measured | "
+              "ns / floe-step measured | planned | measured / planned | leave one set out |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for _, r in df.iterrows():
-        lines.append(f"| {r.source} | {r['mode']} | {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | {r.version} | "
-                     f"{r.n_floes} | {r.steps_planned:.3g} | {r.steps_measured:.3g} | {r.core_h_planned:.4f} | "
-                     f"{r.core_h_measured:.4f} | {r.measured_over_planned:.2f} | {r.ns_per_floe_step_measured:.1f} |")
+        k_meas = f"{r.neighbours_measured:.2f}" if pd.notna(r.neighbours_measured) else "-"
+        loo = f"{r.measured_over_loo:.2f}" if pd.notna(r.measured_over_loo) else "-"
+        lines.append(f"| {r.role} | {r.config} | {r['mode']} | {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | "
+                     f"{r.version} | {r.n_floes} | {r.neighbours_planned:.2f} | {k_meas} | {r.ns_per_floe_step:.1f} | "
+                     f"{r.ns_planned:.1f} | {r.measured_over_planned:.2f} | {loo} |")
     return lines
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--demo", type=Path, default=REPO / "results" / "default",
-                    help="a finished `make demo` results folder (default: results/default)")
-    ap.add_argument("--demo-label", default="= results/default",
-                    help="how the README names that folder (e.g. which commit's fresh clone made it)")
-    args = ap.parse_args()
-    df = pd.DataFrame(demo_rows(REPO / "config" / "config.yaml", args.demo) + paper_scale_rows())
-    if df.empty:
-        raise SystemExit(f"no finished runs found in {args.demo} nor in {PAPER_SCALE / 'results'}")
+    df = measured_groups()
+    fitted = df[df.role == "fit"]
+    if len(fitted) < 4:
+        raise SystemExit(f"{len(fitted)} measured groups in {HERE / 'results'}: run bench/plan/measure.py first")
+    coef = fit(fitted)
+    df["ns_planned"] = planned_ns(df)
+    df["measured_over_planned"] = df.ns_per_floe_step / df.ns_planned
+    df["measured_over_loo"] = np.nan
+    df.loc[fitted.index, "measured_over_loo"] = fitted.ns_per_floe_step / leave_one_set_out(fitted)
     df.to_csv(HERE / "validation.csv", index=False, float_format="%.6g")
-    write_markdown(HERE, report(df, args.demo_label))
-    print(f"median measured / planned {np.median(df.measured_over_planned):.2f}")
+    earlier = df[(df.role == "earlier sitting") & (df["mode"] == "wall")]
+    earlier_coef = fit(earlier)
+    earlier_ratio = earlier.ns_per_floe_step / model_ns(earlier_coef, earlier)
+    write_markdown(HERE, report(df, coef, earlier_coef, earlier_ratio))
 
 
 if __name__ == "__main__":
