@@ -8,7 +8,7 @@ description: the published experiment at its own size, standard level (bench/pap
 shear_mode: wall
 sweep:
   alpha: [1.0, 1.4]
-  beta_m: [50, 100, 200]
+  beta_m: [20, 50, 100, 200]
   pressure_Pa: [600, 6000, 60000]
   version: [A, B]
 fsd:
