@@ -12,8 +12,8 @@ The cost per floe-step of the wall cell (one core, the default floe2d pair style
 with N the floes and k the neighbour pairs per floe: a per-step overhead (the rigid top body,
 the guard, the variables of the forcing), the per-floe work (integration, communication) and
 the contact law's work per neighbour pair. k is what sets a pack apart: the published sets'
-wide size span leaves most small floes in the pores of large ones (0.75 neighbour pairs per
-floe at 857 floes) where the demo's narrow sets touch all round (2.0). It is estimated before
+wide size span leaves most small floes in the pores of large ones (LAMMPS counts 0.69 neighbour
+pairs per floe at 857 floes) where the demo's narrow sets touch all round (1.9 at 536). It is estimated before
 anything runs from each floe set's own random placement (the floes stage's, floerheo/prepare.py):
 pairs within the neighbour skin of touching once the compression to the final concentration has
 closed the gaps. The constants were fitted on run groups measured together on one machine

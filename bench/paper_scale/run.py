@@ -133,7 +133,8 @@ def main() -> None:
         print(f"{group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)}: {g.n_floes} floes, "
               f"{g.core_hours:.3f} core-hours planned ...", flush=True)
         rec = run_group(cfg, g, args.cores, work=args.work)
-        print(f"  shear {rec['shear_cpu_s']:.0f} CPU s ({rec['measured_over_planned']:.2f} x planned), "
+        ratio = f" ({rec['measured_over_planned']:.2f} x planned)" if rec['measured_over_planned'] else ""
+        print(f"  shear {rec['shear_cpu_s']:.0f} CPU s{ratio}, "
               f"prepare {rec['prepare_cpu_s']:.0f} CPU s, workflow {rec['workflow_wall_s']:.0f} s", flush=True)
 
 

@@ -1,8 +1,9 @@
 """Does `floerheo plan` predict what shear runs cost? Its cost model (floerheo/plan.py:
 STEP_NS / N + FLOE_NS + NEIGHBOUR_NS k per floe-step, k the plan's estimate of neighbour pairs
 per floe) fitted on the run groups bench/plan/measure.py measured together, tested on each of
-them left out of the fit in turn, on the bench/paper_scale groups measured beside them and not
-fitted (the 9 049-floe set: beyond the fitted sizes), and compared with runs of earlier sittings.
+them left out of the fit in turn, on the bench/paper_scale groups recorded with their machine
+and not fitted (the 9 049-floe set: beyond the fitted sizes), and compared with runs of earlier
+sittings.
 No new runs: every number comes from the runs' own log.lammps, through their run.json records.
 
     .venv/bin/python bench/plan/validate.py        (make bench-plan)
@@ -58,7 +59,8 @@ def measured_groups() -> pd.DataFrame:
                      "n_floes": int(r["n_floes"]), "steps": int(r["shear_steps"]), "cpu_s": float(r["shear_cpu_s"]),
                      "neighbours_planned": plan.neighbours_per_floe(cfg, r["alpha"], r["beta_m"]),
                      "neighbours_measured": r.get("neighbours_per_floe"),
-                     "contact_pair": cfg["numerics"]["contact_pair"], "host": r.get("host")})
+                     "contact_pair": cfg["numerics"]["contact_pair"], "host": r.get("host"),
+                     "load_average": r.get("load_average_1min_end")})
     df = pd.DataFrame(rows)
     df["ns_per_floe_step"] = df.cpu_s * 1e9 / (df.steps * df.n_floes)
     return df
@@ -115,6 +117,23 @@ def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
              f"| STEP_NS [ns per step] | {coef[0]:.4g} | {used[0]:.4g} |",
              f"| FLOE_NS [ns per floe-step] | {coef[1]:.4g} | {used[1]:.4g} |",
              f"| NEIGHBOUR_NS [ns per neighbour pair-step] | {coef[2]:.4g} | {used[2]:.4g} |", ""]
+    # Out of sample: each fitted group by the fit without its floe set, the others by the constants.
+    tested = df[df.role != "earlier sitting"]
+    oos = tested.measured_over_loo.where(tested.role == "fit", tested.measured_over_planned)
+    ok = tested[(oos - 1).abs() <= TOLERANCE]
+    cpu_h = tested.cpu_s.sum() / 3600
+    lines += [f"**Validation, out of sample**: {len(ok)} of {len(tested)} run groups within {TOLERANCE:.0%} "
+              "(each fitted group predicted by the fit to the other floe sets, each group not fitted by the "
+              f"committed constants), spanning {ok.n_floes.min()}-{ok.n_floes.max()} floes, "
+              f"{int((ok.config == 'paper_scale').sum())} of them at the published size (d_min = 2 m, "
+              f"S_tot = 1500^2 m^2); {cpu_h:.2f} CPU hours of shear runs. Measure more groups with "
+              "`.venv/bin/python bench/plan/measure.py` (resumable; its GROUPS list).", ""]
+    resid = fitted.ns_per_floe_step / model_ns(coef, fitted)
+    lines += [f"The fit's residuals (measured / fitted, {resid.min():.2f}-{resid.max():.2f}) against the machine's "
+              "load average at the end of each group's run (1 min; 2 = both cores busy): correlation "
+              f"{np.corrcoef(resid, fitted.load_average)[0, 1]:.2f} over the {len(fitted)} groups, i.e. the "
+              "groups that shared the machine with more than one other job cost more per floe-step; the model "
+              "has no term for it.", ""]
     if not np.allclose(coef, used, rtol=0.01, atol=0.05):
         lines += ["**floerheo/plan.py's constants are not this fit's: update them.**", ""]
     lines += [f"Measured on: {host}. The plan's k against LAMMPS's own count in the shear runs (`Ave neighs/atom`, "
@@ -122,8 +141,10 @@ def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
               + ", ".join(f"{r.neighbours_planned:.2f} / {r.neighbours_measured:.2f}"
                           for _, r in df[df.neighbours_measured.notna()].drop_duplicates(
                               ["config", "alpha", "beta_m"]).iterrows())
-              + " (planned / measured, one per floe set): the cost is fitted on the plan's estimate, so its "
-              "bias is inside the constants.", ""]
+              + " (planned / measured, one per floe set; LAMMPS's figure is each loop's final list, weighted by "
+              "the loop's steps). The cost is fitted on the plan's estimate, which is all the plan has; where "
+              "the estimate misses the pack's own count (most on the widest set, 89 floes) the miss goes into "
+              "that group's residual.", ""]
     within = (df.measured_over_planned - 1).abs() <= TOLERANCE
     lines += [f"## Planned against measured: {int(within.sum())} of {len(df)} run groups within {TOLERANCE:.0%}", "",
               "measured / planned core-hours with the committed constants; for the fitted groups also the "
@@ -155,14 +176,15 @@ def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
                      f"{r.ns_per_floe_step:.1f} | {r.ns_per_floe_step_earlier:.1f} | "
                      f"{r.ns_per_floe_step / r.ns_per_floe_step_earlier:.2f} |")
     lines += ["", "| groups | config | mode | alpha | beta [m] | p [Pa] | version | floes | k planned | k measured | "
-              "ns / floe-step measured | planned | measured / planned | leave one set out |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+              "ns / floe-step measured | planned | measured / planned | leave one set out | load at end |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for _, r in df.iterrows():
         k_meas = f"{r.neighbours_measured:.2f}" if pd.notna(r.neighbours_measured) else "-"
         loo = f"{r.measured_over_loo:.2f}" if pd.notna(r.measured_over_loo) else "-"
         lines.append(f"| {r.role} | {r.config} | {r['mode']} | {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | "
                      f"{r.version} | {r.n_floes} | {r.neighbours_planned:.2f} | {k_meas} | {r.ns_per_floe_step:.1f} | "
-                     f"{r.ns_planned:.1f} | {r.measured_over_planned:.2f} | {loo} |")
+                     f"{r.ns_planned:.1f} | {r.measured_over_planned:.2f} | {loo} | "
+                     + (f"{r.load_average:.2f} |" if pd.notna(r.load_average) else "- |"))
     return lines
 
 
