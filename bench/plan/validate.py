@@ -94,7 +94,7 @@ def planned_ns(df: pd.DataFrame) -> np.ndarray:
                      for _, r in df.iterrows()])
 
 
-def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
+def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio, le_ratio) -> list[str]:
     used = np.array([plan.STEP_NS, plan.FLOE_NS, plan.NEIGHBOUR_NS])
     fitted = df[df.role == "fit"]
     host = ", ".join(sorted({h for h in df.get("host", pd.Series(dtype=str)).dropna()})) or "this machine"
@@ -166,7 +166,11 @@ def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio) -> list[str]:
               "do (the fit's demo groups ran while other jobs also shared the two cores at times): the earlier "
               "sitting's wall rows fitted on their own (the same model) give STEP_NS, FLOE_NS, NEIGHBOUR_NS = "
               f"{', '.join(f'{c:.4g}' for c in earlier_coef)} and that fit predicts them at "
-              f"{earlier_ratio.min():.2f}-{earlier_ratio.max():.2f}x measured / fitted.", "",
+              f"{earlier_ratio.min():.2f}-{earlier_ratio.max():.2f}x measured / fitted; that sitting's "
+              f"Lees-Edwards rows against its own wall fit times LEES_EDWARDS_COST_FACTOR "
+              f"({plan.LEES_EDWARDS_COST_FACTOR:g}): {le_ratio.min():.2f}-{le_ratio.max():.2f}x (the factor is a "
+              "ratio of two cells in one sitting; with this sitting's wall constants the rows inherit the "
+              "sittings' difference).", "",
               "| config | alpha | beta [m] | p [Pa] | floes | ns / floe-step, fit's sitting | earlier sitting | ratio |",
               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     keys = ["config", "mode", "alpha", "beta_m", "pressure_Pa", "version"]
@@ -202,7 +206,9 @@ def main() -> None:
     earlier = df[(df.role == "earlier sitting") & (df["mode"] == "wall")]
     earlier_coef = fit(earlier)
     earlier_ratio = earlier.ns_per_floe_step / model_ns(earlier_coef, earlier)
-    write_markdown(HERE, report(df, coef, earlier_coef, earlier_ratio))
+    le = df[(df.role == "earlier sitting") & (df["mode"] == "lees_edwards")]
+    le_ratio = le.ns_per_floe_step / (plan.LEES_EDWARDS_COST_FACTOR * model_ns(earlier_coef, le))
+    write_markdown(HERE, report(df, coef, earlier_coef, earlier_ratio, le_ratio))
 
 
 if __name__ == "__main__":
