@@ -137,7 +137,7 @@ def report(df: pd.DataFrame, coef, earlier_coef, earlier_ratio, le_ratio) -> lis
     if not np.allclose(coef, used, rtol=0.01, atol=0.05):
         lines += ["**floerheo/plan.py's constants are not this fit's: update them.**", ""]
     lines += [f"Measured on: {host}. The plan's k against LAMMPS's own count in the shear runs (`Ave neighs/atom`, "
-              "half list, step-weighted over the run): "
+              "half list): "
               + ", ".join(f"{r.neighbours_planned:.2f} / {r.neighbours_measured:.2f}"
                           for _, r in df[df.neighbours_measured.notna()].drop_duplicates(
                               ["config", "alpha", "beta_m"]).iterrows())
