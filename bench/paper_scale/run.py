@@ -9,6 +9,8 @@ the fits and the figures from what is there.
 
     .venv/bin/python bench/paper_scale/run.py                  (make bench-paper-scale)
     .venv/bin/python bench/paper_scale/run.py --max-core-hours 0.3 --groups 2
+    .venv/bin/python bench/paper_scale/run.py --set 1.4 20 600 --version B --work bench/paper_scale/work/beside
+        (one floe set, pressure and version, in a second working directory beside a running sitting)
     .venv/bin/python bench/paper_scale/report.py
 
 Resumable: a group whose results/ folder is complete is skipped; a group cut off mid-run
