@@ -47,19 +47,22 @@ def loop_times(log_text: str) -> list[tuple[float, int, int]]:
             for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log_text)]
 
 
+# A loop's 'Loop time' line (its seconds and steps) and the lines after it up to a given one.
+_LOOP = r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps.*\n(?:(?!Loop time).*\n)*?"
+
+
 def loop_cpu_seconds(log_text: str) -> list[tuple[float, int]]:
     """(CPU seconds, steps) of every loop of a LAMMPS log: its wall time times the CPU use
     LAMMPS printed after it (on a shared machine the wall time counts other jobs' turns too)."""
     return [(float(m.group(1)) * float(m.group(3)) / 100.0, int(m.group(2))) for m in re.finditer(
-        r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps.*\n(?:(?!Loop time).*\n)*?([0-9.]+)% CPU use", log_text)]
+        _LOOP + r"([0-9.]+)% CPU use", log_text)]
 
 
 def neighbours_per_floe(log_text: str) -> float | None:
     """Neighbour pairs per floe of a LAMMPS log's loops ('Ave neighs/atom' of a half list after
     each loop), weighted by the loops' time steps; None without any."""
-    pairs = [(int(m.group(1)), float(m.group(2))) for m in re.finditer(
-        r"Loop time of [0-9.eE+-]+ on \d+ procs for (\d+) steps.*\n(?:(?!Loop time).*\n)*?Ave neighs/atom = ([0-9.eE+-]+)",
-        log_text)]
+    pairs = [(int(m.group(2)), float(m.group(3))) for m in re.finditer(
+        _LOOP + r"Ave neighs/atom = ([0-9.eE+-]+)", log_text)]
     steps = sum(n for n, _ in pairs)
     return sum(n * k for n, k in pairs) / steps if steps else None
 

@@ -159,6 +159,7 @@ def neighbour_pairs_per_floe(p: Packing, gap_m: float, gap_fraction: float = 0.0
     classes = np.floor(np.log2(p.r_m / p.r_m.min())).astype(int)
     members = [np.flatnonzero(classes == c) for c in range(classes.max() + 1)]
     trees = [cKDTree(pts[m], boxsize=box) if m.size else None for m in members]
+    r_max = [p.r_m[m].max() if m.size else 0.0 for m in members]
     pairs = 0
     for ci, mi in enumerate(members):
         for cj in range(ci, len(members)):
@@ -166,7 +167,7 @@ def neighbour_pairs_per_floe(p: Packing, gap_m: float, gap_fraction: float = 0.0
             if not mi.size or not mj.size:
                 continue
             # Largest centre distance a pair of these classes can have and still count.
-            reach = (p.r_m[mi].max() + p.r_m[mj].max() + gap_m) / (1.0 - gap_fraction)
+            reach = (r_max[ci] + r_max[cj] + gap_m) / (1.0 - gap_fraction)
             found = trees[ci].sparse_distance_matrix(trees[cj], reach, output_type="ndarray")
             i, j, dist = mi[found["i"]], mj[found["j"]], found["v"]
             keep = (dist - p.r_m[i] - p.r_m[j] < gap_m + gap_fraction * dist) & ((ci != cj) | (i < j))

@@ -13,8 +13,9 @@ with N the floes and k the neighbour pairs per floe: a per-step overhead (the ri
 the guard, the variables of the forcing), the per-floe work (integration, communication) and
 the contact law's work per neighbour pair. k is what sets a pack apart: the published sets'
 wide size span leaves most small floes in the pores of large ones (LAMMPS counts 0.69 neighbour
-pairs per floe at 857 floes) where the demo's narrow sets touch all round (1.9 at 536). It is estimated before
-anything runs from each floe set's own random placement (the floes stage's, floerheo/prepare.py):
+pairs per floe at 857 floes) where the demo's narrow sets touch all round (1.9 at 536). It is
+estimated before anything runs from each floe set's own random placement (the floes stage's,
+floerheo/prepare.py):
 pairs within the neighbour skin of touching once the compression to the final concentration has
 closed the gaps. The constants were fitted on run groups measured together on one machine
 (bench/plan/README.md, which also tests them on groups left out of the fit); `pair_style granular`
@@ -52,11 +53,18 @@ FLOE2D_SPEEDUP = 1.9
 LEES_EDWARDS_COST_FACTOR = 2.2
 
 
+def wall_ns_per_floe_step(n_floes, neighbours_per_floe, step_ns: float = STEP_NS, floe_ns: float = FLOE_NS,
+                          neighbour_ns: float = NEIGHBOUR_NS):
+    """The wall cell's core-time per floe and time step [ns] with floe2d (module docstring), for
+    the committed constants or others (bench/plan/validate.py fits them); numbers or arrays."""
+    return step_ns / n_floes + floe_ns + neighbour_ns * neighbours_per_floe
+
+
 def ns_per_floe_step(n_floes: int, neighbours_per_floe: float, contact_pair: str,
                      shear_mode: str = "wall") -> float:
     """Planned core-time per floe and time step [ns] of a pack of ``n_floes`` floes with
     ``neighbours_per_floe`` neighbour pairs per floe (module docstring)."""
-    wall = STEP_NS / n_floes + FLOE_NS + NEIGHBOUR_NS * neighbours_per_floe
+    wall = wall_ns_per_floe_step(n_floes, neighbours_per_floe)
     wall *= FLOE2D_SPEEDUP if contact_pair != "floe2d" else 1.0
     return wall * (LEES_EDWARDS_COST_FACTOR if shear_mode == "lees_edwards" else 1.0)
 
@@ -140,7 +148,8 @@ def plan(cfg: dict, profile: str | Path | None = DEFAULT_PROFILE) -> list[GroupP
             for version in dict.fromkeys(cfg["sweep"]["version"]):
                 out.append(GroupPlan(
                     mode=mode, alpha=run.floe_set.alpha, beta_m=run.floe_set.beta_m, pressure_Pa=run.pressure_Pa,
-                    version=version, n_floes=run.floe_set.n_floes, neighbours_per_floe=k, shear_steps=run.shear_steps, core_hours=core_h,
+                    version=version, n_floes=run.floe_set.n_floes, neighbours_per_floe=k,
+                    shear_steps=run.shear_steps, core_hours=core_h,
                     wall_hours=wall_h, disk=run.disk,
                     submissions=max(1, math.ceil(wall_h * 60.0 / limit)) if limit else 1))
     return out

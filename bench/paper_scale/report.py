@@ -70,18 +70,18 @@ def _path(r) -> str:
     return group_path(r.alpha, r.beta_m, r.pressure_Pa, r.version)
 
 
-def group_table(records: pd.DataFrame, rows: pd.DataFrame, plans: dict) -> list[str]:
-    """A row per finished group; planned: `floerheo plan` as it is now (``plans``, by group path)."""
+def group_table(records: pd.DataFrame, rows: pd.DataFrame, planned_h: pd.Series) -> list[str]:
+    """A row per finished group; planned: `floerheo plan` as it is now (``planned_h``, by record)."""
     out = ["| alpha | beta [m] | p [Pa] | version | floes | theta steps | steady, flowing, usable | quasi-static | "
            "not usable | shear CPU s | planned core-h | measured / planned |",
            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for _, r in records.sort_values(["alpha", "beta_m", "pressure_Pa", "version"]).iterrows():
+    for i, r in records.sort_values(["alpha", "beta_m", "pressure_Pa", "version"]).iterrows():
         d = rows[(rows.alpha == r.alpha) & (rows.beta == r.beta_m) & (rows.pressure_target_Pa == r.pressure_Pa)
                  & (rows.version == r.version)]
         flowing = int((d.usable & d.steady & ~d.quasi_static).sum())
         out.append(f"| {r.alpha:g} | {r.beta_m:g} | {r.pressure_Pa:g} | {r.version} | {r.n_floes} | {len(d)} | "
                    f"{flowing} | {int(d.quasi_static.sum())} | {int((~d.usable).sum())} | {r.shear_cpu_s:.0f} | "
-                   f"{plans[_path(r)]:.3f} | {r.shear_cpu_s / 3600 / plans[_path(r)]:.2f} |")
+                   f"{planned_h[i]:.3f} | {r.shear_cpu_s / 3600 / planned_h[i]:.2f} |")
     return out
 
 
@@ -171,8 +171,8 @@ def main() -> None:
                   f"{records.shear_cpu_s.sum() / 3600:.2f} h shear, {prepare_cpu / 3600:.2f} h preparation "
                   f"({records[['alpha', 'beta_m']].drop_duplicates().shape[0]} floe sets).", ""]
         plans = {group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version): g.core_hours for g in planned(cfg)}
-        lines += group_table(records, rows, plans) + [""]
         planned_h = pd.Series([plans[_path(r)] for _, r in records.iterrows()], index=records.index)
+        lines += group_table(records, rows, planned_h) + [""]
         ratio = records.shear_cpu_s / 3600 / planned_h
         lines += [f"The plan (`floerheo plan` as it is now) against the measured shear CPU time: {ratio.min():.2f}-"
                   f"{ratio.max():.2f} x (median {ratio.median():.2f}) on {len(records)} groups of "

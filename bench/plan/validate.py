@@ -75,7 +75,7 @@ def fit(df: pd.DataFrame) -> np.ndarray:
 
 
 def model_ns(coef, df: pd.DataFrame) -> np.ndarray:
-    return (coef[0] / df.n_floes + coef[1] + coef[2] * df.neighbours_planned).to_numpy()
+    return plan.wall_ns_per_floe_step(df.n_floes.to_numpy(), df.neighbours_planned.to_numpy(), *coef)
 
 
 def leave_one_set_out(df: pd.DataFrame) -> np.ndarray:
