@@ -20,6 +20,19 @@ def stiffness_scale(cfg: dict, pressure_Pa: float | None = None) -> float:
     return min(1.0, kappa * p / cfg["floe"]["youngs_modulus_Pa"])
 
 
+def preparation_stiffness_scale(cfg: dict) -> float:
+    """k_n / (E h) while the pack is compressed and relaxed (inputs/prepare.lmp): from
+    preparation.stiffness_number at the sweep's smallest pressure when set and softer than the
+    run's contact there, else the run's. A softer contact lets a pack that jams below the final
+    concentration stop under a pressure the blow-up guard allows; prepare.lmp then relaxes the
+    pack once more at the run's stiffness."""
+    run_scale = stiffness_scale(cfg)
+    kappa = cfg["preparation"].get("stiffness_number")
+    if kappa is None:
+        return run_scale
+    return min(run_scale, kappa * min(cfg["sweep"]["pressure_Pa"]) / cfg["floe"]["youngs_modulus_Pa"])
+
+
 def normal_stiffness_N_m(cfg: dict, pressure_Pa: float | None = None) -> float:
     """k_n = stiffness_scale * E * h for the line contact of two disc edges [N/m]."""
     return stiffness_scale(cfg, pressure_Pa) * cfg["floe"]["youngs_modulus_Pa"] * cfg["floe"]["thickness_m"]

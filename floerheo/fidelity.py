@@ -21,8 +21,11 @@ LEVELS = {
     # not resolved from the noise either: at two replicas it measures no better than quick.
     "standard": {"numerics": {"stiffness_number": 2500.0, "dt_safety": 0.02},
                  "shear": {"spinup_s": 100.0, "window_s": 600.0}},
-    # The published set-up: faithful stiffness.
+    # The published set-up: faithful stiffness. The pack is prepared at standard's contact and
+    # relaxed last at k_n = E h: compressed at E h past its jam, the published 89-floe set reached
+    # 26 MPa and the blow-up guard (inputs/prepare.lmp).
     "paper": {"numerics": {"stiffness_number": None, "stiffness_scale": 1.0, "dt_safety": 0.02},
+              "preparation": {"stiffness_number": 2500.0},
               "shear": {"spinup_s": 500.0, "window_s": 1000.0}},
 }
 

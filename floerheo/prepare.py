@@ -3,7 +3,8 @@
 floes:   FSD sample (fsd.py) placed at random without overlap (packing.py)
          -> floes.csv (id, x_m, y_m, r_m) + fsd.json (N_g, d_min, d_max, span, d_a ...)
 prepare: LAMMPS compresses the pack to its final concentration without friction, relaxes it,
-         switches the floes' friction on and relaxes it again (inputs/prepare.lmp)
+         switches the floes' friction on and relaxes it again, and relaxes it last at the run's
+         contact stiffness where it was prepared at a softer one (inputs/prepare.lmp)
          -> prepared.data + log.lammps
 """
 
@@ -49,6 +50,9 @@ def prepare_variables(cfg: dict, radii_m, box_side_final_m: float) -> dict:
     prep = cfg["preparation"]
     return {
         **contact.material_variables(cfg),
+        # Compressed and relaxed at the preparation's contact, relaxed last at the run's.
+        "stiffness_scale": contact.preparation_stiffness_scale(cfg),
+        "final_stiffness_scale": contact.stiffness_scale(cfg),
         **contact.neighbor_variables(cfg, radii_m),
         "L_final": box_side_final_m,
         "compress_time": prep["compress_time_s"],

@@ -58,6 +58,9 @@ ACCEPTED = {
     ("preparation.relax_speed_tol_m_s", "huge"): "relaxation stops after its first chunk; prepare then checks jamming",
     ("preparation.relax_pressure_tol", "huge"): "relaxation stops after its first chunk; prepare then checks jamming",
     ("numerics.stiffness_number", "huge"): "k_n is capped at the faithful E h (contact.stiffness_scale)",
+    ("preparation.stiffness_number", "null"): "null is documented: the run's contact throughout",
+    ("preparation.stiffness_number", "huge"): "the preparation's k_n is never stiffer than the run's "
+                                              "(contact.preparation_stiffness_scale)",
     ("floe.thickness_m", "huge"): "k_n, the masses and F_ext all scale with h: the same dimensionless run",
     ("floe.youngs_modulus_Pa", "huge:stiffness_number"): "k_n = stiffness_number p h does not depend on E",
     ("floe.density_kg_m3", "huge:lees_edwards"): "rates scale with sqrt(p / rho) and dt with sqrt(rho): the same "

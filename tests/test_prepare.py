@@ -111,13 +111,19 @@ def test_pack_jammed_even_frictionless_is_diagnosed(tmp_path):
         _prepare(cfg, tmp_path)
 
 
-def test_pack_jammed_even_frictionless_relaxes_its_height_when_asked(tmp_path):
+@pytest.fixture(scope="module")
+def height_relaxed(tmp_path_factory):
+    """The sample compressed past its frictionless jam (to 0.95) with relax_height on."""
+    work = tmp_path_factory.mktemp("height")
+    return work, _prepare(_cfg(concentration_final=0.95, relax_height=True), work)
+
+
+def test_pack_jammed_even_frictionless_relaxes_its_height_when_asked(height_relaxed):
     """preparation.relax_height: the jammed pack's L_x2 expands (L_x1 kept) until it is at rest
     and unloaded, as the shear cell's free height would; it is prepared below the target, and
     says so (measured: this sample's frictionless jam at 0.9093)."""
-    cfg = _cfg(concentration_final=0.95, relax_height=True)
-    log = _prepare(cfg, tmp_path)
-    sides, x, y, r, v = _read_data(tmp_path / "prepared.data")
+    work, log = height_relaxed
+    sides, x, y, r, v = _read_data(work / "prepared.data")
     assert_allclose(sides[0], np.sqrt(200.0**2 / 0.95), rtol=1e-9)
     concentration = np.sum(np.pi * r**2) / (sides[0] * sides[1])
     assert 0.90 < concentration < 0.95 - 0.01  # at its jamming concentration, above the 0.90 it relaxes at
@@ -126,3 +132,33 @@ def test_pack_jammed_even_frictionless_relaxes_its_height_when_asked(tmp_path):
     pressure, tol = map(float, re.search(r"^floerheo: relaxed: .* contact pressure (\S+) Pa < (\S+) Pa", log,
                                          re.MULTILINE).groups())
     assert abs(pressure) < tol and np.all(v == 0.0)
+
+
+def test_softer_preparation_contact_then_the_runs(height_relaxed, tmp_path):
+    """preparation.stiffness_number: compressed past its jam, the pack's contact pressure grows with
+    k_n (here 4x softer: 200 p h against the run's 800 p h), so a stiff run contact (k_n = E h)
+    can be prepared at a soft one; the pack is then relaxed last at the run's k_n and written at rest
+    and unloaded there, its height relaxed about as at the run's contact (measured 0.9072 against
+    0.9093: the floes rearrange differently; to 5e-3)."""
+    work, stiff_log = height_relaxed
+    cfg = _cfg(concentration_final=0.95, relax_height=True, stiffness_number=200.0)
+    log = _prepare(cfg, tmp_path)
+    k_run = 800.0 * PRESSURE_PA * cfg["floe"]["thickness_m"]
+    stiffened = re.search(r"^floerheo: contact stiffened from k_n = (\S+) N/m to k_n = (\S+) N/m \(the run contact\)",
+                          log, re.MULTILINE)
+    assert stiffened, log[-2000:]
+    assert_allclose([float(k) for k in stiffened.groups()], [k_run / 4, k_run], rtol=1e-9)
+    assert "stiffened" not in stiff_log
+    # Past the jam the pressure is ~k_n times the excess strain: a quarter (0.15-0.5: the floes
+    # rearrange differently at the two stiffnesses).
+    assert 0.15 < _compression_pressure_Pa(log) / _compression_pressure_Pa(stiff_log) < 0.5
+    last = log[stiffened.end():]
+    assert "relaxation chunk 1 (friction 0.7)" in last
+    pressure, tol = map(float, re.search(r"^floerheo: relaxed: .* contact pressure (\S+) Pa < (\S+) Pa", last,
+                                         re.MULTILINE).groups())
+    assert abs(pressure) < tol
+    sides, x, y, r, v = _read_data(tmp_path / "prepared.data")
+    stiff_sides, _, _, stiff_r, _ = _read_data(work / "prepared.data")
+    assert np.all(v == 0.0)
+    assert_allclose(np.sum(np.pi * r**2) / np.prod(sides), np.sum(np.pi * stiff_r**2) / np.prod(stiff_sides),
+                    atol=5e-3)

@@ -4,9 +4,12 @@ stiffness) beside `standard` and `quick`, version A, p = 6 kPa, each on independ
 (fsd.seed: replicas), through the workflow as run.py runs its groups. reference_report.py
 (called by report.py) measures each level's error against `paper` from what is finished.
 
-    .venv/bin/python bench/paper_scale/reference.py [--groups N] [--max-core-hours H]
+    .venv/bin/python bench/paper_scale/reference.py [--groups N] [--max-core-hours H] [--seed S]
+        [--work DIR]
 
-Resumable, cheapest first (quick and standard before paper): a finished group is skipped.
+Resumable, cheapest first (quick and standard before paper): a finished group is skipped, and an
+interrupted shear run resumes from its checkpoint. Two replicas run side by side with --seed and
+a second Snakemake working directory (--work bench/paper_scale/work/reference_beside).
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ VERSION = "A"
 SEEDS = (20220101, 20220102)
 
 
-def variant_config(level: str, seed: int) -> Path:
+def variant_config(level: str, seed: int, work: Path = REFERENCE_WORK) -> Path:
     """The config of one (level, replica): config.yaml with the level, the seed and the two sets."""
     raw = copy.deepcopy(yaml.safe_load(CONFIG.read_text()))
     raw.update(name=f"reference_{level}_seed{seed}", fidelity=level,
@@ -47,7 +50,7 @@ def variant_config(level: str, seed: int) -> Path:
     # (reduce.min_floes_across): a config with no set above it is refused. Here they are the
     # numerical reference of the levels, not points of a law: taken at 2.5.
     raw.setdefault("reduce", {})["min_floes_across"] = 2.5
-    path = REFERENCE_WORK / "configs" / f"{raw['name']}.yaml"
+    path = work / "configs" / f"{raw['name']}.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return path
@@ -57,12 +60,12 @@ def dest(level: str, seed: int) -> Path:
     return RESULTS / level / f"seed~{seed}"
 
 
-def todo() -> list[tuple[plan.GroupPlan, str, int, Path, dict]]:
+def todo(seeds=SEEDS, work: Path = REFERENCE_WORK) -> list[tuple[plan.GroupPlan, str, int, Path, dict]]:
     """Every unfinished (group, level, seed), cheapest first."""
     out = []
     for level in LEVELS:
-        for seed in SEEDS:
-            path = variant_config(level, seed)
+        for seed in seeds:
+            path = variant_config(level, seed, work)
             cfg = config.load(path)
             for g in plan.plan(cfg, profile=None):
                 if (g.alpha, g.beta_m) in SETS and not (
@@ -76,14 +79,18 @@ def main() -> None:
     ap.add_argument("--groups", type=int, default=None, help="run at most this many groups this sitting")
     ap.add_argument("--max-core-hours", type=float, default=None, help="only groups planned below this")
     ap.add_argument("--cores", type=int, default=1)
+    ap.add_argument("--seed", type=int, choices=SEEDS, default=None, help="only this replica")
+    ap.add_argument("--work", type=Path, default=REFERENCE_WORK,
+                    help="Snakemake working directory (a second one runs beside the first)")
     args = ap.parse_args()
-    rows = [t for t in todo() if args.max_core_hours is None or t[0].core_hours <= args.max_core_hours]
+    work = args.work.resolve()
+    rows = [t for t in todo((args.seed,) if args.seed else SEEDS, work) if args.max_core_hours is None or t[0].core_hours <= args.max_core_hours]
     print(f"{len(rows)} reference groups to do ({sum(t[0].core_hours for t in rows):.2f} core-hours planned)",
           flush=True)
     for g, level, seed, path, cfg in rows[:args.groups]:
         print(f"{level}, seed {seed}, {group_path(g.alpha, g.beta_m, g.pressure_Pa, g.version)}: {g.n_floes} floes, "
               f"{g.core_hours:.3f} core-hours planned ...", flush=True)
-        rec = run_group(cfg, g, args.cores, config_path=path, dest_root=dest(level, seed), work=REFERENCE_WORK)
+        rec = run_group(cfg, g, args.cores, config_path=path, dest_root=dest(level, seed), work=work)
         print(f"  shear {rec['shear_cpu_s']:.0f} CPU s ({rec['measured_over_planned']:.2f} x planned)", flush=True)
 
 
