@@ -11,6 +11,7 @@ and which are still to run, with the plan's cost of those.
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -27,9 +28,14 @@ sys.path.insert(0, str(HERE))
 from common import write_markdown  # noqa: E402
 from run import CONFIG, RECORD, RESULTS, done, group_path, planned  # noqa: E402
 
-from floerheo import config, fit, results, stages  # noqa: E402
+from floerheo import config, fit, measures, results, stages  # noqa: E402
 
 FIGURES = HERE / "figures"
+MEASURES = HERE / "measures"  # the tables of the measured quantities (CSV), one per quantity
+# The fixed shear stress ratio tau^c / p at which gamma_dot is compared across floe sets, and the
+# fixed gamma_dot at which tau^c is: within what the finished flowing rows reach (1e-6 - 3e-5 1/s).
+STRESS_RATIO = 0.4
+RATE_PER_S = 3e-6
 # floerheo.stages.plot's outputs and the file name of each here.
 FIGURE_SET = {"mu_I": "mu_I", "phi_I": "phi_I", "tau": "tau_vs_gamma_dot", "profiles": "velocity_profiles",
               "fsd": "gamma_dot_vs_fsd"}
@@ -97,6 +103,137 @@ def fit_lines(fitted: dict) -> list[str]:
     return out
 
 
+def _table(frame: pd.DataFrame, columns: dict, name: str) -> list[str]:
+    """``frame`` as a markdown table of ``columns`` (column -> header), written to measures/<name>.csv."""
+    MEASURES.mkdir(exist_ok=True)
+    frame.to_csv(MEASURES / f"{name}.csv", index=False, float_format="%.6g")
+    out = ["| " + " | ".join(columns.values()) + " |", "| " + " | ".join("---" for _ in columns) + " |"]
+    for _, r in frame.iterrows():
+        out.append("| " + " | ".join("-" if isinstance(r[c], float) and np.isnan(r[c]) else
+                                     (f"{r[c]:g}" if c in KEY else f"{r[c]:.3g}") if isinstance(r[c], float)
+                                     else str(r[c]) for c in columns) + " |")
+    return out + ["", f"Table: `measures/{name}.csv`.", ""]
+
+
+KEY = {"alpha": "alpha", "beta": "beta [m]", "pressure_target_Pa": "p [Pa]", "version": "version"}
+
+
+def measure_lines(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict | None, prefix: str = "") -> list[str]:
+    """What the published study set out to measure (floerheo.measures), one table per quantity (each
+    in measures/<prefix><name>.csv); the points outside the mu(I) band of the ``fitted`` laws."""
+    out = []
+    onset = measures.flow_onset(rows)
+    out += ["**The theta at which each floe set starts to flow** (first flowing step; the step from which every "
+            "later one flows; '-': none up to the last step; theta = 0, where nothing shears the cell, left out):", ""]
+    out += _table(onset, {**KEY, "first_flowing_deg": "first flowing [deg]", "flowing_from_deg": "flowing from [deg]",
+                          "n_flowing": "flowing steps", "n_steps": "steps"}, prefix + "flow_onset")
+    at_stress = measures.rate_at_stress(rows, STRESS_RATIO)
+    out += [f"**gamma_dot at a fixed shear stress** tau^c = {STRESS_RATIO:g} p (linear in tau^c between the two "
+            "theta steps that bracket it):", ""]
+    out += _table(at_stress, {**KEY, "tau_c_Pa": "tau^c [Pa]", "theta_deg": "theta [deg]",
+                              "gamma_dot_per_s": "gamma_dot [1/s]", "status": "status"}, prefix + "rate_at_stress")
+    at_rate = measures.stress_at_rate(rows, RATE_PER_S)
+    extremes = rows.groupby("alpha").beta.agg(["min", "max"])
+    ends = at_rate[[b in (extremes.loc[a, "min"], extremes.loc[a, "max"]) for a, b in zip(at_rate.alpha, at_rate.beta)]]
+    out += [f"**tau^c at a fixed gamma_dot** = {RATE_PER_S:g} 1/s, smallest and largest beta of each alpha "
+            "(linear in log gamma_dot between the flowing rows that bracket it):", ""]
+    out += _table(ends, {**KEY, "n_flowing": "flowing rows", "tau_c_Pa": "tau^c [Pa]", "status": "status"},
+                  prefix + "stress_at_rate")
+    shape = measures.profile_shape(profiles, rows)
+    flowing = shape[~shape.quasi_static & (shape.theta_deg > 0)]
+    per_beta = (flowing.groupby(["alpha", "beta", "pressure_target_Pa", "version"])
+                .agg(n_steps=("var_ratio", "size"), var_ratio=("var_ratio", "mean"),
+                     band_width_over_H=("band_width_over_H", "mean"), band_width_over_d_a=("band_width_over_d_a", "mean"))
+                .reset_index())
+    out += ["**var(u2)/var(u1) and the shear-band width per beta**, means over the flowing theta steps (the ratio "
+            f"in the layer's interior, {measures.INTERIOR[0]:g} < x2/H < {measures.INTERIOR[1]:g}; the width: "
+            "where u1 rises from 10 % to 90 % of its rise across the layer; a profile of a quasi-static step is "
+            "noise and is left out, as is theta = 0; groups with no flowing step are not listed):", ""]
+    out += _table(per_beta, {**KEY, "n_steps": "flowing steps", "var_ratio": "var(u2)/var(u1)",
+                             "band_width_over_H": "band width / H", "band_width_over_d_a": "band width / d_a"},
+                  prefix + "profile_shape")
+    shape.to_csv(MEASURES / f"{prefix}profile_shape_by_step.csv", index=False, float_format="%.6g")
+    out += [f"Every theta step: `measures/{prefix}profile_shape_by_step.csv`.", ""]
+    out += ["**The range of gamma_dot and I reached, A against B** (flowing usable rows; steady ones beside):", ""]
+    out += _table(measures.reached(rows), {"version": "version", "n_flowing": "flowing", "n_steady": "steady",
+                                           "gamma_dot_min_per_s": "gamma_dot min [1/s]",
+                                           "gamma_dot_max_per_s": "max", "I_min": "I min", "I_max": "I max",
+                                           "steady_I_min": "steady I min", "steady_I_max": "steady I max"}, prefix + "reached")
+    if fitted is not None:
+        out += ["**Points outside the mu(I) band** (the fit's 95 % band at each point's I, with its floe set's "
+                "offset):", ""]
+    for v, res in (fitted or {}).items():
+        band = measures.outside_band(rows[rows.version == v], res["mu"])
+        if band.empty:
+            out += [f"- version {v}: no mu(I) law ({res['mu']['status']}): no band to fall outside.", ""]
+            continue
+        out += [f"- version {v} (law: {res['mu']['status']}):", ""]
+        out += _table(band, {"floe_set": "floe set", "n_points": "points", "n_outside": "outside"}, f"outside_band_{v}")
+    out += ["**Which length collapses the floe sets' mu(I) onto one curve**: one law without floe-set offsets fitted "
+            "to the same steady points with I from each length; the smaller the scatter about it (reduced chi2, rms "
+            "of (mu - law) / mu_se), the better the collapse. The mean branch length of contacts is not among them: "
+            "the reduce stage does not yet write it.", ""]
+    for v in sorted(rows.version.unique()):
+        out += [f"Version {v}:", ""]
+        out += _table(measures.length_collapse(rows[rows.version == v]),
+                      {"length": "length in I", "n_points": "points", "n_floe_sets": "floe sets",
+                       "reduced_chi2": "reduced chi2", "rms_z": "rms z", "status": "law"}, f"{prefix}length_collapse_{v}")
+    return out
+
+
+DEMO = HERE.parent / "plan" / "results" / "default"  # the demo's own groups (bench/plan/measure.py)
+
+
+def _flow_summary(rows: pd.DataFrame) -> str:
+    """Where the wall groups of ``rows`` start to flow and the I their flowing rows reach, in words."""
+    onset = measures.flow_onset(rows)
+    reach = measures.reached(rows)
+    flows = onset.dropna(subset=["first_flowing_deg"])
+    return (f"{len(flows)} of {len(onset)} groups flow at some step up to {onset.theta_max_deg.max():g} deg"
+            + (f", first at {flows.first_flowing_deg.min():g}-{flows.first_flowing_deg.max():g} deg" if len(flows) else "")
+            + (f"; their flowing rows reach I = {reach.I_min.min():.2g}-{reach.I_max.max():.2g}" if len(reach) else ""))
+
+
+def demo_lines(paper_rows: pd.DataFrame) -> list[str]:
+    """The same quantities at the demo's scale (config/config.yaml's floe sets, level and theta steps)."""
+    folders = [p.parent for p in sorted(DEMO.glob(f"**/{RECORD}"))]
+    if not folders:
+        return []
+    rows = pd.concat([pd.read_csv(f / "steps.csv") for f in folders], ignore_index=True)
+    profiles = pd.concat([pd.read_csv(f / "profiles.csv") for f in folders], ignore_index=True)
+    rec = json.loads((folders[0] / RECORD).read_text())
+    return (["## The same at the demo's scale", "",
+             f"**What the reduced default changes.** At the published size {_flow_summary(paper_rows)}. At the "
+             f"demo's scale {_flow_summary(rows)}. The demo's theta range (to 33 deg) goes beyond the published "
+             "24 deg, where most of its flowing rows lie, and even at 21-24 deg its rows reach a higher I than "
+             "any published-size row so far: a mu(I) law from the demo describes another range of I than the "
+             "published sets reach.", "",
+             f"The demo's wall groups (`config/config.yaml`: S_tot = 400^2 m^2, d_min = 6 m, d_max capped at 0.25 of "
+             f"the box side; the `{rec['fidelity']}` level; theta 0-{rows.theta_deg.max():g} deg by "
+             f"{np.diff(np.unique(rows.theta_deg))[0]:g}), version {', '.join(sorted(rows.version.unique()))}, "
+             f"{rows.pressure_target_Pa.iloc[0]:g} Pa, {rows.n_floes.min()}-{rows.n_floes.max()} floes, as "
+             "`bench/plan/measure.py` ran them (`bench/plan/results/default/`). Its floe sets (alpha 1.2, 1.8; beta "
+             "20, 30 m) are not the published ones: compare the kind of answer, not set by set.", ""]
+            + measure_lines(rows, profiles, None, prefix="demo_"))
+
+
+LEES_EDWARDS_PLAN = HERE / "lees_edwards_plan.txt"  # floerheo plan of config_lees_edwards.yaml
+
+
+def lees_edwards_lines() -> list[str]:
+    """The Lees-Edwards groups on the same floe sets: what the plan says they cost (not run yet)."""
+    text = LEES_EDWARDS_PLAN.read_text()
+    total = re.search(r"^total: (\S+) core-hours, the longest run (\S+) h", text, re.MULTILINE)
+    groups = [ln.split() for ln in text.splitlines() if ln.startswith("lees_edwards ")]
+    return ["## Lees-Edwards on the same floe sets", "",
+            f"Not run yet. `config_lees_edwards.yaml` (the 6 floe sets of the 6 kPa wall groups, versions A and B, "
+            f"target I from 1e-3 to 0.3, the `standard` level) is planned at {total.group(1)} core-hours over "
+            f"{len(groups)} groups, the longest {total.group(2)} h (`lees_edwards_plan.txt`, with its command): a "
+            "rate-controlled window lasts a strain of 2 whatever the rate, so the cost grows as 1/I and the two "
+            "slowest rates (1e-3, 3e-3) take most of it. The wall-against-Lees-Edwards comparison of the fits waits for these "
+            "runs (a cluster's work; profiles/slurm).", ""]
+
+
 def reference_rows() -> pd.DataFrame:
     """Rows of the faithful-reference groups (reference.py), with their level and seed."""
     from reference import RESULTS as REF
@@ -120,7 +257,8 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
            "version A, p = 6 kPa, theta 0-24 deg, at the levels "
            + ", ".join(f"`{lv}`" for lv in LEVELS) + f" on the floe sets of fsd.seed {', '.join(map(str, SEEDS))} "
            "(replicas: independent floe samples, so their floe counts differ). Each level's pack is prepared "
-           "at its own stiffness from the same floes. Rows are compared whatever their flags (these sets are "
+           "at its own stiffness from the same floes (`paper`'s at `standard`'s, then relaxed at k_n = E h: "
+           "`preparation.stiffness_number`). Rows are compared whatever their flags (these sets are "
            "2.6-2.7 floes of d_a across the layer, below the 3 a usable row needs; the configs take 2.5).", ""]
     left = todo()
     if left:
@@ -182,10 +320,16 @@ def main() -> None:
         fitted = fits(cfg, rows)
         draw(rows, profiles, fitted)
         lines += ["## Fits (the finished groups' rows)", ""] + fit_lines(fitted) + [""]
+        lines += ["## What the published study set out to measure", "",
+                  "From the finished groups' rows with `floerheo.measures` (each table also in `measures/`). "
+                  "Flowing: the reduce stage's `quasi_static` flag is false (the top body moved beyond its noise); "
+                  "a value from an unsteady row is marked transient, one at a quasi-static step is not a rate.", ""]
+        lines += measure_lines(rows, profiles, fitted) + demo_lines(rows)
         lines += ["## Figures", ""]
         for v in fitted:
             lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET.values()] + [""]
     lines += reference_lines(reference_rows())
+    lines += lees_edwards_lines()
     if todo:
         lines += ["## Still to run", "",
                   f"{len(todo)} run groups, {sum(g.core_hours for g in todo):.2f} core-hours planned: "
