@@ -165,7 +165,9 @@ def level_totals(raw: dict, profile: str | Path | None = DEFAULT_PROFILE) -> lis
         try:
             groups = plan(config.validate({**raw, "fidelity": level}), profile)
         except config.ConfigError as exc:
-            lines.append(f"fidelity {level}: not valid ({str(exc).splitlines()[0]})")
+            # The first problem (the message's first line is its heading, "invalid configuration:").
+            problems = [ln.strip() for ln in str(exc).splitlines()[1:] if ln.strip()] or [str(exc)]
+            lines.append(f"fidelity {level}: not valid ({problems[0]})")
             continue
         lines.append(f"fidelity {level}: {sum(g.core_hours for g in groups):.4g} core-hours, the longest run "
                      f"{max(g.wall_hours for g in groups):.3g} h, {sum(g.disk_bytes for g in groups) / 1e9:.4g} GB "

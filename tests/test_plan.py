@@ -2,6 +2,7 @@
 groups beyond a SLURM profile's time limit."""
 
 import math
+import re
 from pathlib import Path
 
 import pandas as pd
@@ -76,6 +77,17 @@ def test_totals_at_each_fidelity_level_grow_with_the_level():
     assert core_hours[0] < core_hours[1] < core_hours[2]
     quick = plan.plan(config.validate({**raw, "fidelity": "quick"}), profile=None)
     assert_allclose(core_hours[0], sum(g.core_hours for g in quick), rtol=1e-3)  # printed to 4 digits
+
+
+def test_a_level_that_makes_the_config_invalid_names_its_problem():
+    """A level whose knobs the pre-flight refuses prints the first problem, not the heading alone."""
+    raw = yaml.safe_load(TEST_CONFIG.read_text())
+    raw["numerics"].pop("stiffness_scale")
+    raw["shear"]["window_s"] = 1e9  # years of compute at every level
+    lines = plan.level_totals(raw, profile=None)
+    assert len(lines) == 3
+    for line in lines:
+        assert re.match(r"fidelity \w+: not valid \(shear run of floe set alpha = .* more than 1e\+10", line), line
 
 
 def test_cost_per_floe_step_is_the_fitted_model():
