@@ -9,6 +9,7 @@ says how those were made).
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -24,6 +25,9 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from common import write_markdown  # noqa: E402
+
+sys.path.insert(0, str(HERE.parent / "paper_scale"))
+import levels  # noqa: E402  (bench/paper_scale/levels.py: the levels against `paper`, measured)
 
 from floerheo import fidelity  # noqa: E402
 
@@ -106,6 +110,11 @@ def per_setting(s: pd.DataFrame, d: pd.DataFrame, thetas=None) -> pd.DataFrame:
 
 
 def main():
+    if not (HERE / "work" / "runs.csv").is_file():
+        print("bench/accuracy: no work/runs.csv (run.py's raw runs): refreshing only the `paper` row and section "
+              "from bench/paper_scale's reference")
+        refresh_paper()
+        return
     runs = pd.read_csv(HERE / "work" / "runs.csv")
     s = summarise(runs)
     d = against_reference(s)
@@ -218,19 +227,13 @@ def main():
               "before | at 27-30 deg | before | CPU s / run here |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     ref_cpu = per.loc["reference", "cpu_s"]
-    for level in ("quick", "standard", "paper"):
+    measured = levels.level_summary(levels.level_errors(levels.reference_rows()))
+    for level in ("quick", "standard"):
         L = fidelity.LEVELS[level]
-        kappa = L["numerics"]["stiffness_number"]
-        kappa_txt = f"{kappa:g}" if kappa else "E/p (faithful: 8.3e5 at 6 kPa)"
-        if level in per.index:
-            err = f"{pct(per, level)} % ± {pct(per, level, 'mu_rel_noise')} %"
-            cells = f"{err} | {pct(per0, level)} % | {pct(per_flow, level)} % | {pct(per0_flow, level)} %"
-            cost = f"{per.loc[level, 'cpu_s']:.0f}"
-        else:
-            cells = "reference-like or better (faithful contact; not run here) | | | "
-            cost = f"~{ref_cpu * paper_scale(L):.0f} (extrapolated)"
-        lines.append(f"| {level} | {kappa_txt} | {L['numerics']['dt_safety']} | "
-                     f"{L['shear']['spinup_s']:g} / {L['shear']['window_s']:g} | {cells} | {cost} |")
+        err = f"{pct(per, level)} % ± {pct(per, level, 'mu_rel_noise')} %"
+        lines.append(level_row(level, f"{err} | {pct(per0, level)} % | {pct(per_flow, level)} % | "
+                               f"{pct(per0_flow, level)} % | {per.loc[level, 'cpu_s']:.0f}"))
+    lines.append(paper_row(ref_cpu * paper_scale(fidelity.LEVELS["paper"]), measured))  # measured: at the end
     paper_cpu = ref_cpu * paper_scale(fidelity.LEVELS["paper"])
     lines += ["", f"Per run here, `quick` is {paper_cpu / per.loc['quick', 'cpu_s']:.0f}x and `standard` "
               f"{paper_cpu / per.loc['standard', 'cpu_s']:.0f}x faster than `paper` (extrapolated: steps grow as "
@@ -242,7 +245,64 @@ def main():
               "to other pressures and floe sizes.", "", "Raw data: `work/runs.csv` (not committed), `summary.csv`, "
               "`results.csv`; before: `before/`."]
     lines += statistics_driven_section()
+    lines += paper_lines(measured)  # last: refresh_paper replaces it from there on
     write_markdown(HERE, lines)
+
+
+def level_row(level: str, cells: str) -> str:
+    """A fidelity level's row: its knobs, then ``cells`` (errors and cost)."""
+    L = fidelity.LEVELS[level]
+    kappa = L["numerics"]["stiffness_number"]
+    kappa_txt = f"{kappa:g}" if kappa else "E/p (faithful: 8.3e5 at 6 kPa)"
+    return (f"| {level} | {kappa_txt} | {L['numerics']['dt_safety']} | "
+            f"{L['shear']['spinup_s']:g} / {L['shear']['window_s']:g} | {cells} |")
+
+
+def paper_row(extrapolated_cpu_s: float, measured: pd.DataFrame) -> str:
+    """The `paper` row: not run on this benchmark's pack (its CPU s extrapolated), measured against
+    the other levels at the published size where bench/paper_scale/reference.py has run it."""
+    if measured.empty:
+        return level_row("paper", f"reference-like or better (faithful contact; not run here) | | | | "
+                                  f"~{extrapolated_cpu_s:.0f} (extrapolated)")
+    return level_row("paper", "the reference of the measurement at the published size (below; not run on this "
+                              f"pack) | | | | ~{extrapolated_cpu_s:.0f} (extrapolated); at the published size "
+                     + ", ".join(f"{measured.loc[lv, 'cheaper']:.0f}x {lv}'s" for lv in measured.index)
+                     + " (measured)")
+
+
+def refresh_paper() -> None:
+    """Without this benchmark's raw runs (work/runs.csv, not committed): refresh only what comes from
+    bench/paper_scale's reference in the committed README, the `paper` row and its section."""
+    path = HERE / "README.md"
+    text = path.read_text()
+    old_row = next(ln for ln in text.splitlines() if ln.startswith("| paper |"))
+    extrapolated = float(re.search(r"~(\d+) \(extrapolated\)", old_row).group(1))
+    measured = levels.level_summary(levels.level_errors(levels.reference_rows()))
+    text = text.replace(old_row, paper_row(extrapolated, measured))
+    section = "\n".join(paper_lines(measured))
+    head = "## The levels against `paper`, measured at the published size"
+    text = (text[:text.index(head)] if head in text else text.rstrip("\n") + "\n\n") + section
+    path.write_text(text.rstrip("\n") + "\n")
+
+
+def paper_lines(measured: pd.DataFrame) -> list[str]:
+    """The levels against `paper` itself (k_n = E h), measured at the published size by
+    bench/paper_scale/reference.py on its smallest floe sets."""
+    out = ["## The levels against `paper`, measured at the published size", ""]
+    if measured.empty:
+        return out + ["No `paper` run has finished yet (`bench/paper_scale/reference.py`): the `paper` row above "
+                      "is extrapolated.", ""]
+    out += ["`bench/paper_scale/reference.py` runs `paper` (k_n = E h) beside `quick` and `standard` on the smallest "
+            "published floe sets at their own size (S_tot = 1500^2 m^2, 89-198 floes, version A, 6 kPa, theta 0-24 "
+            "deg), each on the same floes; per floe set the mean abs(d mu)/mu_paper over its theta steps "
+            "(`bench/paper_scale/README.md`, `bench/paper_scale/measures/level_errors.csv`):", "",
+            "| level | floe sets compared | mean abs(d mu)/mu_paper | spread between sets (sd) | noise | "
+            "times cheaper than paper |", "| --- | --- | --- | --- | --- | --- |"]
+    for level, r in measured.iterrows():
+        sd = "-" if np.isnan(r.mu_rel_error_sd) else f"{100 * r.mu_rel_error_sd:.1f} %"
+        out.append(f"| {level} | {r.n_sets:.0f} | {100 * r.mu_rel_error:.1f} % | {sd} | {100 * r.mu_rel_noise:.1f} % | "
+                   f"{r.cheaper:.0f}x |")
+    return out + ["", f"A `paper` run there cost {measured.paper_cpu_s.mean():.0f} CPU s on average.", ""]
 
 
 def statistics_driven_section() -> list[str]:

@@ -25,11 +25,11 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
+from levels import RESULTS  # noqa: E402
 from run import CONFIG, RECORD, WORK, group_path, run_group  # noqa: E402
 
 from floerheo import config, plan  # noqa: E402
 
-RESULTS = HERE / "results_reference"
 REFERENCE_WORK = WORK / "reference"  # its own Snakemake working directory, beside run.py's
 LEVELS = ("quick", "standard", "paper")
 SETS = ((1.0, 200.0), (1.2, 200.0))

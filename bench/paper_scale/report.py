@@ -25,6 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
+import levels  # noqa: E402
 from common import write_markdown  # noqa: E402
 from run import CONFIG, RECORD, RESULTS, done, group_path, planned  # noqa: E402
 
@@ -234,20 +235,6 @@ def lees_edwards_lines() -> list[str]:
             "runs (a cluster's work; profiles/slurm).", ""]
 
 
-def reference_rows() -> pd.DataFrame:
-    """Rows of the faithful-reference groups (reference.py), with their level and seed."""
-    from reference import RESULTS as REF
-    parts = []
-    for rec in sorted(REF.glob(f"**/{RECORD}")):
-        r = json.loads(rec.read_text())
-        parts.append(pd.read_csv(rec.parent / "steps.csv").assign(level=r["fidelity"], seed=r["fsd_seed"],
-                                                                     shear_cpu_s=r["shear_cpu_s"]))
-    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
-
-
-REFERENCE_QUANTITIES = {"mu": "mu_se", "p_c_Pa": "p_c_se", "phi": "phi_se", "gamma_dot_layer_per_s": "gamma_dot_layer_se"}
-
-
 def reference_lines(ref: pd.DataFrame) -> list[str]:
     """Each level's error against `paper` on the same floe sets (seeds), theta step by theta step."""
     from reference import LEVELS, SEEDS, SETS, todo
@@ -264,27 +251,24 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
     if left:
         out += [f"Still to run: {len(left)} groups, {sum(t[0].core_hours for t in left):.2f} core-hours planned ("
                 + ", ".join(f"{lv} seed {sd} alpha {g.alpha:g}" for g, lv, sd, _, _ in left) + ").", ""]
-    if ref.empty or "paper" not in set(ref.level):
+    errors = levels.level_errors(ref)
+    if errors.empty:
         return out + ["No `paper` group has finished yet: no error is measured.", ""]
-    key = ["alpha", "beta", "seed", "theta_index"]
-    paper = ref[ref.level == "paper"].set_index(key)
-    out += ["| level | alpha | seed | floes | theta steps compared | mean abs(d mu)/mu_paper [%] | noise [%] | "
-            "mean abs(d p_c)/p_c | mean abs(d phi) | CPU s / run | vs paper |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for (level, alpha, seed), d in ref[ref.level != "paper"].groupby(["level", "alpha", "seed"]):
-        d = d.set_index(key)
-        common = d.index.intersection(paper.index)
-        if not len(common):
-            continue
-        a, b = d.loc[common], paper.loc[common]
-        dmu = (a.mu - b.mu).abs() / b.mu.abs()
-        noise = np.hypot(a.mu_se, b.mu_se) / b.mu.abs()
-        cpu_p = paper.loc[common].shear_cpu_s.iloc[0]
-        out.append(f"| {level} | {alpha:g} | {seed} | {int(a.n_floes.iloc[0])} | {len(common)} | "
-                   f"{100 * dmu.mean():.1f} | {100 * noise.mean():.1f} | "
-                   f"{((a.p_c_Pa - b.p_c_Pa).abs() / b.p_c_Pa).mean():.3f} | {(a.phi - b.phi).abs().mean():.4f} | "
-                   f"{a.shear_cpu_s.iloc[0]:.0f} | {cpu_p / a.shear_cpu_s.iloc[0]:.0f}x cheaper |")
-    return out + [""]
+    out += ["Theta steps from 1.5 deg (`bench/paper_scale/levels.py`); d mu relative to the mean abs(mu_paper) of "
+            "the steps. A step quasi-static at both levels has the imposed stress ratio as its mu at both: the "
+            "flowing steps (and the first flowing theta) are the test of the flow itself.", "",
+            "| level | alpha | seed | floes | theta steps compared | mean abs(d mu) | relative [%] | noise [%] | "
+            "mean abs(d p_c)/p_c | mean abs(d phi) | flowing steps (paper) | first flowing [deg] (paper) | "
+            "CPU s / run | vs paper |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in errors.itertuples():
+        first = "/".join("-" if np.isnan(t) else f"{t:g}" for t in (r.first_flowing_deg, r.paper_first_flowing_deg))
+        out.append(f"| {r.level} | {r.alpha:g} | {r.seed} | {r.n_floes} | {r.n_compared} | {r.mu_abs_error:.4f} | "
+                   f"{100 * r.mu_rel_error:.1f} | {100 * r.mu_rel_noise:.1f} | {r.p_rel_error:.3f} | "
+                   f"{r.phi_abs_error:.4f} | {r.n_flowing} ({r.paper_n_flowing}) | {first} | {r.cpu_s:.0f} | "
+                   f"{r.paper_cpu_s / r.cpu_s:.0f}x cheaper |")
+    errors.to_csv(MEASURES / "level_errors.csv", index=False, float_format="%.6g")
+    return out + ["", "Table: `measures/level_errors.csv`.", ""]
 
 
 def main() -> None:
@@ -328,7 +312,7 @@ def main() -> None:
         lines += ["## Figures", ""]
         for v in fitted:
             lines += [f"![{name}, version {v}](figures/{name}_version_{v}.png)" for name in FIGURE_SET.values()] + [""]
-    lines += reference_lines(reference_rows())
+    lines += reference_lines(levels.reference_rows())
     lines += lees_edwards_lines()
     if todo:
         lines += ["## Still to run", "",
