@@ -293,16 +293,28 @@ def paper_lines(measured: pd.DataFrame) -> list[str]:
         return out + ["No `paper` run has finished yet (`bench/paper_scale/reference.py`): the `paper` row above "
                       "is extrapolated.", ""]
     out += ["`bench/paper_scale/reference.py` runs `paper` (k_n = E h) beside `quick` and `standard` on the smallest "
-            "published floe sets at their own size (S_tot = 1500^2 m^2, 89-198 floes, version A, 6 kPa, theta 0-24 "
-            "deg), each on the same floes; per floe set the mean abs(d mu)/mu_paper over its theta steps "
-            "(`bench/paper_scale/README.md`, `bench/paper_scale/measures/level_errors.csv`):", "",
+            "published floe sets at their own size (S_tot = 1500^2 m^2; compared so far: "
+            f"{measured.floes_min.min():.0f}-{measured.floes_max.max():.0f} floes; version A, 6 kPa, theta 0-24 "
+            "deg), each on the same floes; per floe set mean abs(d mu) over mean abs(mu_paper) from theta 1.5 deg "
+            "(`bench/paper_scale/levels.py`; `bench/paper_scale/README.md`, "
+            "`bench/paper_scale/measures/level_errors.csv`):", "",
             "| level | floe sets compared | mean abs(d mu)/mu_paper | spread between sets (sd) | noise | "
             "times cheaper than paper |", "| --- | --- | --- | --- | --- | --- |"]
     for level, r in measured.iterrows():
         sd = "-" if np.isnan(r.mu_rel_error_sd) else f"{100 * r.mu_rel_error_sd:.1f} %"
         out.append(f"| {level} | {r.n_sets:.0f} | {100 * r.mu_rel_error:.1f} % | {sd} | {100 * r.mu_rel_noise:.1f} % | "
                    f"{r.cheaper:.0f}x |")
-    return out + ["", f"A `paper` run there cost {measured.paper_cpu_s.mean():.0f} CPU s on average.", ""]
+    out += ["", f"A `paper` run there cost {measured.paper_cpu_s.mean():.0f} CPU s on average; the ratios measured "
+            "there stand beside the extrapolated ones above (\"Per run here\").", ""]
+    flows = ", ".join(f"{lv} at {r.n_flowing:.0f}" for lv, r in measured.iterrows())
+    paper_flows = measured.paper_n_flowing.iloc[0]
+    out += [f"**What this error is.** Of the {measured.n_compared.iloc[0]:.0f} theta steps compared per level, "
+            f"`paper` flows at {paper_flows:.0f}, {flows}: on these few-floe sets (2.6-2.7 floes of d_a across the "
+            "layer) the comparison is mostly one of packs at rest, where mu = tau^c / p^c differs through the lateral "
+            "stress sigma_11 that each contact stiffness locks into the periodic cell (sigma_22 is imposed), not "
+            "through a rheology. It does not replace the flowing-cell errors above, which are against the stiff, "
+            "not the faithful, contact.", ""]
+    return out
 
 
 def statistics_driven_section() -> list[str]:

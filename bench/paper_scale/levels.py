@@ -47,13 +47,12 @@ def level_errors(ref: pd.DataFrame) -> pd.DataFrame:
     paper = ref[ref.level == "paper"].set_index(KEY)
     out = []
     for (level, alpha, seed), d in ref[ref.level != "paper"].groupby(["level", "alpha", "seed"]):
-        flow = [measures.flow_onset(x.reset_index()).iloc[0] for x in (d, paper.loc[paper.index.intersection(
-            d.set_index(KEY).index)])]
         d = d.set_index(KEY)
         common = d.index.intersection(paper.index)
         if not len(common):
             continue
         a, b = d.loc[common], paper.loc[common]
+        flow = [measures.flow_onset(x.reset_index()).iloc[0] for x in (a, b)]
         out.append({"level": level, "alpha": alpha, "seed": seed, "n_floes": int(a.n_floes.iloc[0]),
                     "n_compared": len(common), "mu_abs_error": float((a.mu - b.mu).abs().mean()),
                     "mu_rel_error": float((a.mu - b.mu).abs().mean() / b.mu.abs().mean()),
@@ -68,11 +67,17 @@ def level_errors(ref: pd.DataFrame) -> pd.DataFrame:
 
 def level_summary(errors: pd.DataFrame) -> pd.DataFrame:
     """Per level over the floe sets compared: their number, the mean of mu_rel_error and its spread
-    between them (standard deviation; NaN for one), the mean noise, and how many times cheaper the
-    level's run was than `paper`'s on the same set (mean of the ratios)."""
+    between them (standard deviation; NaN for one), the mean noise, how many times cheaper the
+    level's run was than `paper`'s on the same set (mean of the ratios), and the theta steps
+    compared and those that flowed at the level and at `paper`."""
     if errors.empty:
-        return pd.DataFrame(columns=["n_sets", "mu_rel_error", "mu_rel_error_sd", "mu_rel_noise", "cheaper"])
+        return pd.DataFrame(columns=["n_sets", "mu_rel_error", "mu_rel_error_sd", "mu_rel_noise", "cheaper",
+                                     "paper_cpu_s", "n_compared", "n_flowing", "paper_n_flowing", "floes_min",
+                                     "floes_max"])
     g = errors.assign(cheaper=errors.paper_cpu_s / errors.cpu_s).groupby("level")
     return pd.DataFrame({"n_sets": g.size(), "mu_rel_error": g.mu_rel_error.mean(),
                          "mu_rel_error_sd": g.mu_rel_error.std(), "mu_rel_noise": g.mu_rel_noise.mean(),
-                         "cheaper": g.cheaper.mean(), "paper_cpu_s": g.paper_cpu_s.mean()})
+                         "cheaper": g.cheaper.mean(), "paper_cpu_s": g.paper_cpu_s.mean(),
+                         "n_compared": g.n_compared.sum(), "n_flowing": g.n_flowing.sum(),
+                         "paper_n_flowing": g.paper_n_flowing.sum(), "floes_min": g.n_floes.min(),
+                         "floes_max": g.n_floes.max()})

@@ -268,7 +268,17 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
                    f"{r.phi_abs_error:.4f} | {r.n_flowing} ({r.paper_n_flowing}) | {first} | {r.cpu_s:.0f} | "
                    f"{r.paper_cpu_s / r.cpu_s:.0f}x cheaper |")
     errors.to_csv(MEASURES / "level_errors.csv", index=False, float_format="%.6g")
-    return out + ["", "Table: `measures/level_errors.csv`.", ""]
+    out += ["", "Table: `measures/level_errors.csv`.", ""]
+    still = errors[(errors.n_flowing == 0) & (errors.paper_n_flowing == 0)]
+    if len(still):
+        out += [f"**Reading.** On {len(still)} of {len(errors)} comparisons no step flows at either level: there the "
+                "levels differ in the stress state of a pack at rest, not in a rheology. mu = tau^c / p^c with "
+                "tau^c set by theta (the top body's force) and p^c = -(sigma_11 + sigma_22) / 2, where sigma_22 is "
+                "the imposed load and sigma_11 the lateral stress the preparation and the first theta steps lock "
+                "into the periodic cell, which depends on the contact stiffness: mean abs(d p_c)/p_c "
+                f"{still.p_rel_error.min():.2f}-{still.p_rel_error.max():.2f} against `paper` there, relative d mu "
+                f"{still.mu_rel_error.min():.2f}-{still.mu_rel_error.max():.2f}.", ""]
+    return out
 
 
 def main() -> None:
