@@ -138,7 +138,7 @@ def test_citation_follows_the_cff_definitions_and_matches_pyproject():
     assert ROOT(CFF) is None, ROOT(CFF)
     assert CFF["cff-version"] == "1.2.0" and CFF["type"] == "software"
     assert CFF["version"] == PROJECT["version"]
-    assert CFF["license"] == PROJECT["license"]["text"] == "GPL-2.0-only"
+    assert CFF["license"] == PROJECT["license"] == "GPL-2.0-only"  # an SPDX expression in both
 
 
 @pytest.mark.parametrize("edit, message", [
