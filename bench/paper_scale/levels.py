@@ -2,8 +2,8 @@
 reference.py ran (results_reference/<level>/seed~S/...): the same floe sets (seeds) theta step by
 theta step from 1.5 deg (at theta = 0 nothing shears the cell and mu ~ 0 makes a relative error
 meaningless), rows compared whatever their flags. Where a step is quasi-static at both levels its
-mu is the imposed stress ratio at both, so the flow itself (the steps that flow, and from which
-theta) is compared beside it. Read by report.py (bench/paper_scale/README.md) and by
+tau^c is the top body's load at both and mu differs only through p^c (the lateral stress the
+pack holds), so the flow itself (the steps that flow, and from which theta) is compared beside it. Read by report.py (bench/paper_scale/README.md) and by
 bench/accuracy/report.py (the `paper` row of its fidelity table)."""
 
 from __future__ import annotations

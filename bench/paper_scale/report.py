@@ -255,8 +255,8 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
     if errors.empty:
         return out + ["No `paper` group has finished yet: no error is measured.", ""]
     out += ["Theta steps from 1.5 deg (`bench/paper_scale/levels.py`); d mu relative to the mean abs(mu_paper) of "
-            "the steps. A step quasi-static at both levels has the imposed stress ratio as its mu at both: the "
-            "flowing steps (and the first flowing theta) are the test of the flow itself.", "",
+            "the steps. At a step quasi-static at both levels tau^c is the top body's load at both, and mu differs "
+            "only through p^c (below): the flowing steps (and the first flowing theta) test the flow itself.", "",
             "| level | alpha | seed | floes | theta steps compared | mean abs(d mu) | relative [%] | noise [%] | "
             "mean abs(d p_c)/p_c | mean abs(d phi) | flowing steps (paper) | first flowing [deg] (paper) | "
             "CPU s / run | vs paper |",
