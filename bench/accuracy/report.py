@@ -298,7 +298,7 @@ def paper_lines(measured: pd.DataFrame) -> list[str]:
             "deg), each on the same floes; per floe set mean abs(d mu) over mean abs(mu_paper) from theta 1.5 deg "
             "(`bench/paper_scale/levels.py`; `bench/paper_scale/README.md`, "
             "`bench/paper_scale/measures/level_errors.csv`):", "",
-            "| level | floe sets compared | mean abs(d mu)/mu_paper | spread between sets (sd) | noise | "
+            "| level | floe sets compared | mean abs(d mu) / mean abs(mu_paper) | spread between sets (sd) | noise | "
             "times cheaper than paper |", "| --- | --- | --- | --- | --- | --- |"]
     for level, r in measured.iterrows():
         sd = "-" if np.isnan(r.mu_rel_error_sd) else f"{100 * r.mu_rel_error_sd:.1f} %"
@@ -309,8 +309,8 @@ def paper_lines(measured: pd.DataFrame) -> list[str]:
     flows = ", ".join(f"{lv} at {r.n_flowing:.0f}" for lv, r in measured.iterrows())
     paper_flows = measured.paper_n_flowing.iloc[0]
     out += [f"**What this error is.** Of the {measured.n_compared.iloc[0]:.0f} theta steps compared per level, "
-            f"`paper` flows at {paper_flows:.0f}, {flows}: on these few-floe sets (2.6-2.7 floes of d_a across the "
-            "layer) the comparison is mostly one of packs at rest, where mu = tau^c / p^c differs through the lateral "
+            f"`paper` flows at {paper_flows:.0f}, {flows}: on these few-floe sets ({measured.floes_across_min.min():.2f}-"
+            f"{measured.floes_across_max.max():.2f} floes of d_a across the layer) the comparison is mostly one of packs at rest, where mu = tau^c / p^c differs through the lateral "
             "stress sigma_11 that each contact stiffness locks into the periodic cell (sigma_22 is imposed), not "
             "through a rheology. It does not replace the flowing-cell errors above, which are against the stiff, "
             "not the faithful, contact.", ""]

@@ -245,8 +245,8 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
            + ", ".join(f"`{lv}`" for lv in LEVELS) + f" on the floe sets of fsd.seed {', '.join(map(str, SEEDS))} "
            "(replicas: independent floe samples, so their floe counts differ). Each level's pack is prepared "
            "at its own stiffness from the same floes (`paper`'s at `standard`'s, then relaxed at k_n = E h: "
-           "`preparation.stiffness_number`). Rows are compared whatever their flags (these sets are "
-           "2.6-2.7 floes of d_a across the layer, below the 3 a usable row needs; the configs take 2.5).", ""]
+           "`preparation.stiffness_number`). Rows are compared whatever their flags (these sets are fewer than "
+           "the 3 floes of d_a across the layer a usable row needs: `floes across` below).", ""]
     left = todo()
     if left:
         out += [f"Still to run: {len(left)} groups, {sum(t[0].core_hours for t in left):.2f} core-hours planned ("
@@ -255,16 +255,18 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
     if errors.empty:
         return out + ["No `paper` group has finished yet: no error is measured.", ""]
     out += ["Theta steps from 1.5 deg (`bench/paper_scale/levels.py`); d mu relative to the mean abs(mu_paper) of "
-            "the steps. At a step quasi-static at both levels tau^c is the top body's load at both, and mu differs "
-            "only through p^c (below): the flowing steps (and the first flowing theta) test the flow itself.", "",
-            "| level | alpha | seed | floes | theta steps compared | mean abs(d mu) | relative [%] | noise [%] | "
-            "mean abs(d p_c)/p_c | mean abs(d phi) | flowing steps (paper) | first flowing [deg] (paper) | "
-            "CPU s / run | vs paper |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+            "the steps. At a step quasi-static at both levels tau^c follows the top body's load at both (d tau^c "
+            "below), and mu differs mostly through p^c: the flowing steps (and the first flowing theta) test the "
+            "flow itself.", "",
+            "| level | alpha | seed | floes | floes across | theta steps compared | mean abs(d mu) | relative [%] | "
+            "noise [%] | d tau^c (as d mu) | mean abs(d p_c)/p_c | mean abs(d phi) | flowing steps (paper) | "
+            "first flowing [deg] (paper) | CPU s / run | vs paper |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in errors.itertuples():
         first = "/".join("-" if np.isnan(t) else f"{t:g}" for t in (r.first_flowing_deg, r.paper_first_flowing_deg))
-        out.append(f"| {r.level} | {r.alpha:g} | {r.seed} | {r.n_floes} | {r.n_compared} | {r.mu_abs_error:.4f} | "
-                   f"{100 * r.mu_rel_error:.1f} | {100 * r.mu_rel_noise:.1f} | {r.p_rel_error:.3f} | "
+        out.append(f"| {r.level} | {r.alpha:g} | {r.seed} | {r.n_floes} | {r.floes_across:.2f} | {r.n_compared} | "
+                   f"{r.mu_abs_error:.4f} | {100 * r.mu_rel_error:.1f} | {100 * r.mu_rel_noise:.1f} | "
+                   f"{r.tau_rel_error:.3f} | {r.p_rel_error:.3f} | "
                    f"{r.phi_abs_error:.4f} | {r.n_flowing} ({r.paper_n_flowing}) | {first} | {r.cpu_s:.0f} | "
                    f"{r.paper_cpu_s / r.cpu_s:.0f}x cheaper |")
     errors.to_csv(MEASURES / "level_errors.csv", index=False, float_format="%.6g")
@@ -273,10 +275,11 @@ def reference_lines(ref: pd.DataFrame) -> list[str]:
     if len(still):
         out += [f"**Reading.** On {len(still)} of {len(errors)} comparisons no step flows at either level: there the "
                 "levels differ in the stress state of a pack at rest, not in a rheology. mu = tau^c / p^c with "
-                "tau^c set by theta (the top body's force) and p^c = -(sigma_11 + sigma_22) / 2, where sigma_22 is "
+                "tau^c following theta (the top body's force) and p^c = -(sigma_11 + sigma_22) / 2, where sigma_22 is "
                 "the imposed load and sigma_11 the lateral stress the preparation and the first theta steps lock "
                 "into the periodic cell, which depends on the contact stiffness: mean abs(d p_c)/p_c "
-                f"{still.p_rel_error.min():.2f}-{still.p_rel_error.max():.2f} against `paper` there, relative d mu "
+                f"{still.p_rel_error.min():.2f}-{still.p_rel_error.max():.2f} against `paper` there, abs(d tau^c)/"
+                f"tau^c {still.tau_rel_error.min():.2f}-{still.tau_rel_error.max():.2f}, relative d mu "
                 f"{still.mu_rel_error.min():.2f}-{still.mu_rel_error.max():.2f}.", ""]
     return out
 
