@@ -8,6 +8,7 @@ import re
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -101,6 +102,23 @@ def timed_shear(cfg: dict, pack: Path, out: Path, group: config.RunGroup, extra:
     wall_s = time.perf_counter() - t0
     folder = results.Run.from_dir(out, cfg["floe"]["thickness_m"], cfg["floe"]["density_kg_m3"])
     return {"log": run.log_text, "wall_s": wall_s, "cell": folder.cell, "run": folder}
+
+
+def markdown_table(frame: pd.DataFrame, columns, digits: int = 3, exact=(), missing: str | None = None) -> list[str]:
+    """The lines of a markdown table of ``frame``: ``columns`` a list of its columns (headed by their
+    names) or a dict column -> header; floats to ``digits`` significant digits, those in ``exact``
+    in full (:g); NaN as ``missing`` (None: as any float, 'nan')."""
+    headers = columns if isinstance(columns, dict) else {c: c for c in columns}
+
+    def cell(v, c):
+        if not isinstance(v, (float, np.floating)):
+            return str(v)
+        if missing is not None and np.isnan(v):
+            return missing
+        return f"{v:g}" if c in exact else f"{v:.{digits}g}"
+
+    return (["| " + " | ".join(headers.values()) + " |", "|" + " --- |" * len(headers)]
+            + ["| " + " | ".join(cell(row[c], c) for c in headers) + " |" for _, row in frame.iterrows()])
 
 
 def write_markdown(folder: Path, lines: list[str]) -> None:

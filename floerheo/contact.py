@@ -16,8 +16,12 @@ def stiffness_scale(cfg: dict, pressure_Pa: float | None = None) -> float:
     kappa = cfg["numerics"].get("stiffness_number")
     if kappa is None:
         return cfg["numerics"]["stiffness_scale"]
-    p = min(cfg["sweep"]["pressure_Pa"]) if pressure_Pa is None else pressure_Pa
-    return min(1.0, kappa * p / cfg["floe"]["youngs_modulus_Pa"])
+    return _number_scale(cfg, kappa, min(cfg["sweep"]["pressure_Pa"]) if pressure_Pa is None else pressure_Pa)
+
+
+def _number_scale(cfg: dict, kappa: float, pressure_Pa: float) -> float:
+    """k_n / (E h) of k_n = kappa p h, never stiffer than E h."""
+    return min(1.0, kappa * pressure_Pa / cfg["floe"]["youngs_modulus_Pa"])
 
 
 def preparation_stiffness_scale(cfg: dict) -> float:
@@ -30,7 +34,7 @@ def preparation_stiffness_scale(cfg: dict) -> float:
     kappa = cfg["preparation"].get("stiffness_number")
     if kappa is None:
         return run_scale
-    return min(run_scale, kappa * min(cfg["sweep"]["pressure_Pa"]) / cfg["floe"]["youngs_modulus_Pa"])
+    return min(run_scale, _number_scale(cfg, kappa, min(cfg["sweep"]["pressure_Pa"])))
 
 
 def normal_stiffness_N_m(cfg: dict, pressure_Pa: float | None = None) -> float:

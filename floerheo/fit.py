@@ -427,6 +427,12 @@ def points_used(df: pd.DataFrame, res: dict, y: str = "mu") -> pd.DataFrame:
     return d[d.shear_mode.isin(modes)] if modes and "shear_mode" in d else d
 
 
+def row_offsets(res: dict, rows: pd.DataFrame) -> np.ndarray:
+    """Each row's floe-set offset in a mu(I) law ``res`` (0 where the law has none for its set)."""
+    table = res.get("floe_set_offsets", {})
+    return np.array([table.get(s, {}).get("offset", 0.0) for s in floe_sets(rows)])
+
+
 def compare_rows(res: dict, rows: pd.DataFrame) -> dict:
     """The rows of a shear mode the law was not fitted to, against the law (with the row's floe
     set's offset where the law has one): z = (mu - law) / sqrt(mu_se^2 + curve se^2), per row and
@@ -436,9 +442,7 @@ def compare_rows(res: dict, rows: pd.DataFrame) -> dict:
         return {"n_points": int(len(rows)), "compared": False,
                 "why": "no rows" if not len(rows) else f"no law ({res.get('status', 'no fit')})"}
     law, law_se = curve_se(rheologies.mu_of_I, res, rows.inertial_number.to_numpy())
-    table = res.get("floe_set_offsets", {})
-    off = np.array([table.get(s, {}).get("offset", 0.0) for s in floe_sets(rows)])
-    z = (rows.mu.to_numpy() - law - off) / np.hypot(rows.mu_se.to_numpy(), law_se)
+    z = (rows.mu.to_numpy() - law - row_offsets(res, rows)) / np.hypot(rows.mu_se.to_numpy(), law_se)
     lo, hi = res["I_range_used"]
     inside = (rows.inertial_number >= lo).to_numpy() & (rows.inertial_number <= hi).to_numpy()
     listed = [{"floe_set": s, "theta_deg": None if pd.isna(t) else float(t), "I": float(i), "mu": float(m),

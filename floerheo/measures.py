@@ -191,18 +191,15 @@ def outside_band(rows: pd.DataFrame, mu_fit: dict) -> pd.DataFrame:
         return pd.DataFrame(columns=["floe_set", "n_points", "n_outside"])
     d = fit.points_used(rows, mu_fit, "mu")
     lo, hi = fit.confidence_band(rheologies.mu_of_I, mu_fit, d.inertial_number.to_numpy())
-    table = mu_fit.get("floe_set_offsets", {})
-    sets = fit.floe_sets(d)
-    off = np.array([table.get(s, {}).get("offset", 0.0) for s in sets])
-    outside = (d.mu.to_numpy() - off < lo) | (d.mu.to_numpy() - off > hi)
-    frame = pd.DataFrame({"floe_set": sets.to_numpy(), "outside": outside})
+    mu = d.mu.to_numpy() - fit.row_offsets(mu_fit, d)
+    frame = pd.DataFrame({"floe_set": fit.floe_sets(d).to_numpy(), "outside": (mu < lo) | (mu > hi)})
     return (frame.groupby("floe_set").outside.agg(n_points="size", n_outside="sum").reset_index())
 
 
 def length_collapse(rows: pd.DataFrame, min_p_value: float = fit.MIN_P_VALUE) -> pd.DataFrame:
     """For each length of :data:`LENGTHS`: one mu(I) law (no floe-set offsets) fitted to the same
     points with I from that length, and its scatter: the reduced chi-square and the rms of
-    (mu - law) / mu_se. The length whose law leaves the least scatter collapses the floe sets
+    (mu - law) / mu_se, sqrt(chi2 / n) of the fit. The length whose law leaves the least scatter collapses the floe sets
     best; the fit's status says whether any does within the errors."""
     out = []
     for column, what in LENGTHS.items():
@@ -210,13 +207,9 @@ def length_collapse(rows: pd.DataFrame, min_p_value: float = fit.MIN_P_VALUE) ->
             continue
         d = rows.assign(inertial_number=rows[column])
         res = fit.fit_mu_of_I(d, min_p_value=min_p_value)
-        row = {"length": what, "I_column": column, "n_points": res.get("n_points", 0),
-               "n_floe_sets": int(fit.floe_sets(fit.points_used(d, res, "mu")).nunique()) if res.get("n_points") else 0,
-               "status": res.get("status", "not fitted"), "reduced_chi2": np.nan, "rms_z": np.nan}
-        if all(k in res for k in fit.MU_PARAMETERS):
-            used = fit.points_used(d, res, "mu")
-            z = (used.mu - rheologies.mu_of_I(used.inertial_number.to_numpy(), *[res[k] for k in fit.MU_PARAMETERS]))
-            z = z / used.mu_se
-            row.update(reduced_chi2=res.get("reduced_chi2", np.nan), rms_z=float(np.sqrt(np.mean(z**2))))
-        out.append(row)
+        n = res.get("n_points", 0)
+        out.append({"length": what, "I_column": column, "n_points": n,
+                    "n_floe_sets": int(fit.floe_sets(fit.points_used(d, res, "mu")).nunique()) if n else 0,
+                    "status": res.get("status", "not fitted"), "reduced_chi2": res.get("reduced_chi2", np.nan),
+                    "rms_z": float(np.sqrt(res["chi2"] / n)) if "chi2" in res else np.nan})
     return pd.DataFrame(out)

@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import loop_times, write_markdown  # noqa: E402
+from common import loop_times, markdown_table, write_markdown  # noqa: E402
 
 import diagnose  # noqa: E402
 
@@ -125,14 +125,6 @@ def _distances(full: pd.DataFrame, prefix: str = "crack") -> np.ndarray:
                            np.abs(full[f"{prefix}_mode_neg_deg"] + theta)])
 
 
-def _md_table(df: pd.DataFrame, columns: list[str], digits: int = 3) -> list[str]:
-    lines = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
-    for _, row in df.iterrows():
-        cells = [f"{row[c]:.{digits}g}" if isinstance(row[c], (float, np.floating)) else str(row[c]) for c in columns]
-        lines.append("| " + " | ".join(cells) + " |")
-    return lines
-
-
 def break_maps(results: Path, path: Path) -> None:
     """The first half of the breaks of each full-size wind run, coloured by their order."""
     from matplotlib.collections import LineCollection
@@ -180,7 +172,7 @@ def diagnosis_section(diag: dict) -> list[str]:
         f"lines, 3 of 3 bimodal within {err.max():.1f} deg of +-theta. The reduction now reports the crack lines "
         "(`crack_*` columns) beside the per-joint angles (`joint_*`).",
         "",
-        *_md_table(meas, ["seed", "n_breaks", "measure", "mode_pos_deg", "mode_pos_se_deg", "mode_neg_deg",
+        *markdown_table(meas, ["seed", "n_breaks", "measure", "mode_pos_deg", "mode_pos_se_deg", "mode_neg_deg",
                           "mode_neg_se_deg", "dip_ratio", "bimodal"]),
         "",
         "**H2, the joint law in the network** (accepted for the per-joint angles). A joint does not see the stress "
@@ -199,7 +191,7 @@ def diagnosis_section(diag: dict) -> list[str]:
         "theta); `tests/test_granularisation_joint_loads.py` checks both. The per-joint peaks of the wind runs "
         "(section 1) straddle the spec's 16 deg.",
         "",
-        *_md_table(law, ["pack", "n_packs", "ks_over_kn", "network_poisson_ratio", "network_theory_deg",
+        *markdown_table(law, ["pack", "n_packs", "ks_over_kn", "network_poisson_ratio", "network_theory_deg",
                          "weakest40_median_abs_deg", "weakest40_median_abs_sd_deg", "weakest40_opening_share",
                          "first_failure_over_homogeneous", "load_spread"]),
         "",
@@ -226,7 +218,7 @@ def diagnosis_section(diag: dict) -> list[str]:
         "",
         "![break maps](break_maps.png)",
         "",
-        *_md_table(wind, ["variant", "n_breaks", "confinement_ratio", "line_n", "line_mode_pos_deg",
+        *markdown_table(wind, ["variant", "n_breaks", "confinement_ratio", "line_n", "line_mode_pos_deg",
                           "line_mode_neg_deg", "line_dip_ratio", "line_bimodal", "joint_mode_pos_deg",
                           "joint_mode_neg_deg", "joint_bimodal"]),
         "",
@@ -257,7 +249,7 @@ def main() -> None:
         f"CPU time: {lammps_s:.0f} s of LAMMPS for the {len(full)} wind runs"
         + (f" ({wall:.0f} s wall for the workflow)." if not reuse else "."),
         "",
-        *_md_table(full, ["wind_stress_Pa", "n_breaks", "broken_fraction", "confinement_ratio", "n_crack_lines",
+        *markdown_table(full, ["wind_stress_Pa", "n_breaks", "broken_fraction", "confinement_ratio", "n_crack_lines",
                           "crack_mode_pos_deg", "crack_mode_pos_se_deg", "crack_mode_neg_deg",
                           "crack_mode_neg_se_deg", "crack_dip_ratio", "crack_bimodal", "conjugate_angle_deg"]),
         "",
@@ -267,10 +259,10 @@ def main() -> None:
         "(`crack_dip_ratio`). Per joint, the early shear ruptures (`joint_*`) against the network theory of "
         "the first-failing joints (`joint_theory_angle_deg`):",
         "",
-        *_md_table(full, ["wind_stress_Pa", "n_early_shear", "joint_mode_pos_deg", "joint_mode_pos_se_deg",
+        *markdown_table(full, ["wind_stress_Pa", "n_early_shear", "joint_mode_pos_deg", "joint_mode_pos_se_deg",
                           "joint_mode_neg_deg", "joint_mode_neg_se_deg", "joint_bimodal", "joint_theory_angle_deg"]),
         "",
-        *_md_table(full, ["wind_stress_Pa", "n_aggregates", "outline_mode_pos_deg", "outline_mode_neg_deg",
+        *markdown_table(full, ["wind_stress_Pa", "n_aggregates", "outline_mode_pos_deg", "outline_mode_neg_deg",
                           "outline_bimodal", "aggregate_exponent_k", "aggregate_k_ci95_lo",
                           "aggregate_k_ci95_hi", "aggregate_fit_status"]),
         "",
@@ -278,10 +270,10 @@ def main() -> None:
         "holding most of each outline's perimeter and the acute inner angle between them, against a diamond "
         "bounded by the conjugate lines (2 theta); the median share of the perimeter along those two directions.",
         "",
-        *_md_table(full, ["wind_stress_Pa", "n_aggregate_shapes", "aggregate_acute_angle_median_deg",
+        *markdown_table(full, ["wind_stress_Pa", "n_aggregate_shapes", "aggregate_acute_angle_median_deg",
                           "diamond_angle_deg", "aggregate_two_direction_share"]),
         "",
-        *_md_table(full, ["wind_stress_Pa", "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
+        *markdown_table(full, ["wind_stress_Pa", "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
                           "fraction_compression", "dominant_mode"]),
         "",
         "![crack angles](crack_angles.png)",
@@ -290,7 +282,7 @@ def main() -> None:
         "",
         "![failure modes](failure_modes.png)",
         "",
-        *_md_table(full, ["wind_stress_Pa", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy",
+        *markdown_table(full, ["wind_stress_Pa", "crack_anisotropy", "crack_direction_deg", "joint_fabric_anisotropy",
                           "k_mech_per_s"]),
         "",
         "![anisotropy](anisotropy.png)",
@@ -302,7 +294,7 @@ def main() -> None:
         f"breaks more than two floe spacings from an edge. R_c = {info['R_c']:.3f}. CPU time: "
         f"{info['lammps_s']:.0f} s of LAMMPS.",
         "",
-        *_md_table(conf, ["confinement", "sigma_2_first_interior_Pa", "sigma_2_theory_Pa", "theory_mode",
+        *markdown_table(conf, ["confinement", "sigma_2_first_interior_Pa", "sigma_2_theory_Pa", "theory_mode",
                           "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
                           "fraction_compression", "shear_near_conjugate", "joint_mode_pos_deg",
                           "joint_mode_neg_deg", "crack_mode_pos_deg", "crack_mode_neg_deg", "crack_bimodal"]),
@@ -320,7 +312,7 @@ def main() -> None:
         "every joint draws a new strength, and the same wind blows turned by 90 deg "
         f"(`floerheo/granularisation/refreeze.py`). CPU time: {refreeze_cpu:.0f} s of LAMMPS.",
         "",
-        *_md_table(refrozen, ["refreeze_fraction", "refrozen", "joints_second_run", "breaks_second_run",
+        *markdown_table(refrozen, ["refreeze_fraction", "refrozen", "joints_second_run", "breaks_second_run",
                               "breaks_on_old_cracks", "breaks_new_cracks", "share_on_old_cracks",
                               "refrozen_broken_fraction", "original_broken_fraction"]),
         "",

@@ -26,7 +26,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
 import levels  # noqa: E402
-from common import write_markdown  # noqa: E402
+from common import markdown_table, write_markdown  # noqa: E402
 from run import CONFIG, RECORD, RESULTS, done, group_path, planned  # noqa: E402
 
 from floerheo import config, fit, measures, results, stages  # noqa: E402
@@ -108,12 +108,7 @@ def _table(frame: pd.DataFrame, columns: dict, name: str) -> list[str]:
     """``frame`` as a markdown table of ``columns`` (column -> header), written to measures/<name>.csv."""
     MEASURES.mkdir(exist_ok=True)
     frame.to_csv(MEASURES / f"{name}.csv", index=False, float_format="%.6g")
-    out = ["| " + " | ".join(columns.values()) + " |", "| " + " | ".join("---" for _ in columns) + " |"]
-    for _, r in frame.iterrows():
-        out.append("| " + " | ".join("-" if isinstance(r[c], float) and np.isnan(r[c]) else
-                                     (f"{r[c]:g}" if c in KEY else f"{r[c]:.3g}") if isinstance(r[c], float)
-                                     else str(r[c]) for c in columns) + " |")
-    return out + ["", f"Table: `measures/{name}.csv`.", ""]
+    return markdown_table(frame, columns, exact=KEY, missing="-") + ["", f"Table: `measures/{name}.csv`.", ""]
 
 
 KEY = {"alpha": "alpha", "beta": "beta [m]", "pressure_target_Pa": "p [Pa]", "version": "version"}
