@@ -8,6 +8,8 @@
 #include "compute_floe_contact_sums.h"
 #include "compute_floe_overlap.h"
 #include "fix_floe_drag.h"
+#include "fix_floe_nve2d.h"
+#include "fix_floe_plate.h"
 #include "fix_floe_remap_y.h"
 #include "pair_floe2d.h"
 
@@ -43,6 +45,16 @@ static Fix *floe_drag_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *floe_remap_y_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixFloeRemapY(lmp, argc, argv);
+}
+
+static Fix *floe_nve2d_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFloeNVE2d(lmp, argc, argv);
+}
+
+static Fix *floe_plate_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFloePlate(lmp, argc, argv);
 }
 
 static Compute *floe_overlap_creator(LAMMPS *lmp, int argc, char **argv)
@@ -82,6 +94,16 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe/remap_y";
   plugin.info = "floerheo affine x2 remap of floes with a changing box height (Lees-Edwards cell)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_remap_y_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "floe/nve2d";
+  plugin.info = "floerheo in-plane velocity-Verlet of floes as discs (nve/sphere disc, 2d only)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_nve2d_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "floe/plate";
+  plugin.info = "floerheo top plate: floes translating as one body in the plane (fix rigid single, no spin)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_plate_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "pair";

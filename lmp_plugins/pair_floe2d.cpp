@@ -59,7 +59,7 @@ NeighHistoryView *history_view(Fix *fix)
 
 PairFloe2d::PairFloe2d(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), cut_global(-1.0), fix_history(nullptr), fix_rigid(nullptr),
-    freeze_group_bit(0), mass_rigid(nullptr), nmax_rigid(0), maxrad_dynamic(nullptr),
+    freeze_group_bit(0), mass_contact(nullptr), nmax_contact(0), maxrad_dynamic(nullptr),
     maxrad_frozen(nullptr), neighprev(0), layout_checked(0)
 {
   single_enable = 1;
@@ -68,7 +68,7 @@ PairFloe2d::PairFloe2d(LAMMPS *lmp) :
   finitecutflag = 1;
   beyond_contact = 0;
   nondefault_history_transfer = 0;    // j's displacement is minus i's (the default)
-  comm_forward = 1;                   // body masses of ghost atoms (fix rigid)
+  comm_forward = 1;                   // the ghosts' masses in m_eff (update_contact_masses)
   // The same extra values, at the same places, as pair_style granular's single():
   // 0-2 tangential force, 3 its norm, 4-7 rolling (0), 8 twisting (0), 9-11 x_i - x_j.
   single_extra = 12;
@@ -91,7 +91,7 @@ PairFloe2d::~PairFloe2d()
     delete[] maxrad_dynamic;
     delete[] maxrad_frozen;
   }
-  memory->destroy(mass_rigid);
+  memory->destroy(mass_contact);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -203,9 +203,10 @@ void PairFloe2d::init_style()
   layout_checked = 0;
 
   fix_rigid = nullptr;
+  // A rigid body or the top plate (fix floe/plate): both give their floes' body and mass.
   for (Fix *ifix : modify->get_fix_list())
-    if (ifix->rigid_flag) {
-      if (fix_rigid) error->all(FLERR, "pair floe2d: only one fix rigid command at a time");
+    if (ifix->rigid_flag || strcmp(ifix->style, "floe/plate") == 0) {
+      if (fix_rigid) error->all(FLERR, "pair floe2d: only one fix rigid or floe/plate command at a time");
       fix_rigid = ifix;
     }
   const auto freezes = modify->get_fix_by_style("^freeze");
@@ -262,35 +263,43 @@ void PairFloe2d::check_history_layout()
   layout_checked = 1;
 }
 
-void PairFloe2d::update_rigid_masses()
+void PairFloe2d::update_contact_masses()
 {
-  int dim;
-  const int *body = static_cast<int *>(fix_rigid->extract("body", dim));
-  const double *mass_body = static_cast<double *>(fix_rigid->extract("masstotal", dim));
-  if (!body || !mass_body) error->all(FLERR, "pair floe2d: fix {} gives no body masses", fix_rigid->id);
-  if (atom->nmax > nmax_rigid) {
-    memory->destroy(mass_rigid);
-    nmax_rigid = atom->nmax;
-    memory->create(mass_rigid, nmax_rigid, "pair:mass_rigid");
+  // Body masses, rigid membership and the frozen group do not change between neighbour
+  // list builds: each floe's mass for m_eff is set here once per build, for local floes
+  // and (forward communication) their ghosts, instead of looked up per contact and step.
+  const int *body = nullptr;
+  const double *mass_body = nullptr;
+  if (fix_rigid) {
+    int dim;
+    body = static_cast<int *>(fix_rigid->extract("body", dim));
+    mass_body = static_cast<double *>(fix_rigid->extract("masstotal", dim));
+    if (!body || !mass_body) error->all(FLERR, "pair floe2d: fix {} gives no body masses", fix_rigid->id);
   }
-  for (int i = 0; i < atom->nlocal; i++) mass_rigid[i] = body[i] >= 0 ? mass_body[body[i]] : 0.0;
+  if (atom->nmax > nmax_contact) {
+    memory->destroy(mass_contact);
+    nmax_contact = atom->nmax;
+    memory->create(mass_contact, nmax_contact, "pair:mass_contact");
+  }
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (mask[i] & freeze_group_bit) mass_contact[i] = -rmass[i];
+    else if (body && body[i] >= 0) mass_contact[i] = mass_body[body[i]];
+    else mass_contact[i] = rmass[i];
+  }
   comm->forward_comm(this);
 }
 
 /* m_eff of a contact [kg]: a floe of a rigid body counts with the body's mass, a frozen
-   floe with infinite mass. */
+   floe (stored as minus its mass) with infinite mass. */
 
-double PairFloe2d::effective_mass(int i, int j) const
+inline double PairFloe2d::effective_mass(int i, int j) const
 {
-  double mi = atom->rmass[i], mj = atom->rmass[j];
-  if (fix_rigid) {
-    if (mass_rigid[i] > 0.0) mi = mass_rigid[i];
-    if (mass_rigid[j] > 0.0) mj = mass_rigid[j];
-  }
-  double meff = mi * mj / (mi + mj);
-  if (atom->mask[i] & freeze_group_bit) meff = mj;
-  if (atom->mask[j] & freeze_group_bit) meff = mi;
-  return meff;
+  const double mi = mass_contact[i], mj = mass_contact[j];
+  if (mj < 0.0) return fabs(mi);    // j frozen (both frozen: i's own mass, as granular)
+  if (mi < 0.0) return mj;
+  return mi * mj / (mi + mj);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -319,13 +328,9 @@ PairFloe2d::ContactForce PairFloe2d::contact(int i, int j, const Law &c, double 
   // normal: spring + dashpot
   const double meff = effective_mass(i, j);
   const double f_spring = c.k_n * delta;
-  double damp_prefactor;    // eta_n [kg/s]
-  if (c.mass_velocity) {
-    damp_prefactor = c.damp * meff;
-  } else {
-    const double k_eff = delta > 0.0 ? MAX(0.0, meff * f_spring / delta) : 0.0;
-    damp_prefactor = c.damp * sqrt(k_eff);
-  }
+  // eta_n [kg/s]; with coeff_restitution sqrt(m_eff k_eff), k_eff = f_spring / delta = k_n
+  // for the linear spring (a touching pair has delta > 0)
+  const double damp_prefactor = c.mass_velocity ? c.damp * meff : c.damp * sqrt(meff * c.k_n);
   const double f_n = f_spring + (-damp_prefactor * vnnr);
 
   // tangential: spring with history + dashpot, capped by Coulomb
@@ -335,11 +340,11 @@ PairFloe2d::ContactForce PairFloe2d::contact(int i, int j, const Law &c, double 
     // turn the displacement into the current tangent plane, keeping its length
     const double rsht = history[0] * nx + history[1] * ny;
     if (fabs(rsht) * c.k_t > FRAME_EPSILON * f_cap) {
-      const double len_before = sqrt(history[0] * history[0] + history[1] * history[1]);
+      const double len2_before = history[0] * history[0] + history[1] * history[1];
       history[0] = history[0] - rsht * nx;
       history[1] = history[1] - rsht * ny;
-      const double len_after = sqrt(history[0] * history[0] + history[1] * history[1]);
-      const double scale = len_after > 0 ? len_before / len_after : 0;
+      const double len2_after = history[0] * history[0] + history[1] * history[1];
+      const double scale = len2_after > 0 ? sqrt(len2_before / len2_after) : 0;
       history[0] = scale * history[0];
       history[1] = scale * history[1];
     }
@@ -349,8 +354,9 @@ PairFloe2d::ContactForce PairFloe2d::contact(int i, int j, const Law &c, double 
   const double fdx = -damp_t * vtrx, fdy = -damp_t * vtry;
   fs[0] = -c.k_t * history[0] + fdx;
   fs[1] = -c.k_t * history[1] + fdy;
-  const double fs_mag = sqrt(fs[0] * fs[0] + fs[1] * fs[1]);
-  if (fs_mag > f_cap) {
+  const double fs_sq = fs[0] * fs[0] + fs[1] * fs[1];
+  if (fs_sq > f_cap * f_cap) {    // compared squared: the root only for a sliding contact
+    const double fs_mag = sqrt(fs_sq);
     if (history[0] * history[0] + history[1] * history[1] != 0.0) {
       // sliding: the force on the Coulomb limit, the spring at its elastic part
       const double s = f_cap / fs_mag;
@@ -381,7 +387,7 @@ void PairFloe2d::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   const bool update_history = update->setupflag == 0;
   if (!layout_checked) check_history_layout();
-  if (fix_rigid && neighbor->ago == 0) update_rigid_masses();
+  if (neighbor->ago == 0) update_contact_masses();
 
   double **x = atom->x;
   double **f = atom->f;
@@ -497,13 +503,13 @@ double PairFloe2d::single(int i, int j, int itype, int jtype, double rsq, double
 
 int PairFloe2d::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
-  for (int k = 0; k < n; k++) buf[k] = mass_rigid[list_[k]];
+  for (int k = 0; k < n; k++) buf[k] = mass_contact[list_[k]];
   return n;
 }
 
 void PairFloe2d::unpack_forward_comm(int n, int first, double *buf)
 {
-  for (int k = 0; k < n; k++) mass_rigid[first + k] = buf[k];
+  for (int k = 0; k < n; k++) mass_contact[first + k] = buf[k];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -546,5 +552,5 @@ void PairFloe2d::read_restart(FILE *fp)
 
 double PairFloe2d::memory_usage()
 {
-  return (double) nmax_rigid * sizeof(double);
+  return (double) nmax_contact * sizeof(double);
 }

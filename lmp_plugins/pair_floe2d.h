@@ -60,14 +60,15 @@ class PairFloe2d : public Pair {
   class Fix *fix_history;               // fix NEIGH_HISTORY holding the spring displacements
   class Fix *fix_rigid;                 // rigid bodies: m_eff uses the body's mass
   int freeze_group_bit;                 // frozen floes: m_eff is the other floe's mass
-  double *mass_rigid;                   // per-atom body mass (0 when not in a body) [kg]
-  int nmax_rigid;
+  double *mass_contact;                 // per floe (and ghost): its mass in m_eff, the body's for a
+                                        // floe of a rigid body, minus its own for a frozen one [kg]
+  int nmax_contact;
   double *maxrad_dynamic, *maxrad_frozen;  // largest radius per type [m]
   int neighprev;                        // where single() found the last partner
   int layout_checked;
 
   void allocate();
-  void update_rigid_masses();
+  void update_contact_masses();
   double effective_mass(int, int) const;
   // One contact's forces [N] and torques about z [N m].
   struct ContactForce {

@@ -1,0 +1,117 @@
+/* fix floe/nve2d: see fix_floe_nve2d.h. */
+
+#include "fix_floe_nve2d.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static constexpr double DISC_INERTIA = 0.5;    // I = 0.5 m r^2, as nve/sphere disc
+
+FixFloeNVE2d::FixFloeNVE2d(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), half_dt_over_mass(nullptr), half_dt_over_inertia(nullptr),
+    nmax(0)
+{
+  if (narg != 3) error->all(FLERR, "fix floe/nve2d takes no arguments (fix ID group floe/nve2d)");
+  if (domain->dimension != 2) error->all(FLERR, "fix floe/nve2d needs dimension 2");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix floe/nve2d needs atom_style sphere (radius, rmass, omega, torque)");
+  time_integrate = 1;
+}
+
+FixFloeNVE2d::~FixFloeNVE2d()
+{
+  memory->destroy(half_dt_over_mass);
+  memory->destroy(half_dt_over_inertia);
+}
+
+int FixFloeNVE2d::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | POST_NEIGHBOR;
+}
+
+void FixFloeNVE2d::init()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && radius[i] == 0.0)
+      error->one(FLERR, "fix floe/nve2d: atom {} is a point particle (radius 0)", atom->tag[i]);
+}
+
+void FixFloeNVE2d::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+  update_factors();
+}
+
+void FixFloeNVE2d::setup_post_neighbor()
+{
+  update_factors();
+}
+
+void FixFloeNVE2d::post_neighbor()
+{
+  update_factors();
+}
+
+void FixFloeNVE2d::update_factors()
+{
+  if (atom->nmax > nmax) {
+    memory->destroy(half_dt_over_mass);
+    memory->destroy(half_dt_over_inertia);
+    nmax = atom->nmax;
+    memory->create(half_dt_over_mass, nmax, "floe/nve2d:half_dt_over_mass");
+    memory->create(half_dt_over_inertia, nmax, "floe/nve2d:half_dt_over_inertia");
+  }
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const double dtfrotate = dtf / DISC_INERTIA;
+  for (int i = 0; i < atom->nlocal; i++) {
+    half_dt_over_mass[i] = dtf / rmass[i];
+    half_dt_over_inertia[i] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+  }
+}
+
+void FixFloeNVE2d::initial_integrate(int /*vflag*/)
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const int *mask = atom->mask;
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      const double dtfm = half_dt_over_mass[i];
+      v[i][0] += dtfm * f[i][0];
+      v[i][1] += dtfm * f[i][1];
+      x[i][0] += dtv * v[i][0];
+      x[i][1] += dtv * v[i][1];
+      omega[i][2] += half_dt_over_inertia[i] * torque[i][2];
+    }
+}
+
+void FixFloeNVE2d::final_integrate()
+{
+  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const int *mask = atom->mask;
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      const double dtfm = half_dt_over_mass[i];
+      v[i][0] += dtfm * f[i][0];
+      v[i][1] += dtfm * f[i][1];
+      omega[i][2] += half_dt_over_inertia[i] * torque[i][2];
+    }
+}
+
+double FixFloeNVE2d::memory_usage()
+{
+  return 2.0 * nmax * sizeof(double);
+}

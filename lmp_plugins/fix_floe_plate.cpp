@@ -1,0 +1,177 @@
+/* fix floe/plate: see fix_floe_plate.h. */
+
+#include "fix_floe_plate.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "update.h"
+
+#include <cstring>
+#include <mpi.h>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixFloePlate::FixFloePlate(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), mass_total(0.0), velocity{0.0, 0.0}, plate_force{0.0, 0.0},
+    body(nullptr), nmax(0)
+{
+  if (narg != 3) error->all(FLERR, "fix floe/plate takes no arguments (fix ID group floe/plate)");
+  if (domain->dimension != 2) error->all(FLERR, "fix floe/plate needs dimension 2");
+  if (!atom->rmass_flag || !atom->omega_flag)
+    error->all(FLERR, "fix floe/plate needs atom_style sphere (rmass, omega)");
+  time_integrate = 1;
+  scalar_flag = 1;      // the plate's x velocity [m/s]
+  global_freq = 1;
+  extscalar = 0;
+}
+
+FixFloePlate::~FixFloePlate()
+{
+  memory->destroy(body);
+}
+
+int FixFloePlate::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | POST_NEIGHBOR;
+}
+
+void FixFloePlate::init()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) local += rmass[i];
+  MPI_Allreduce(&local, &mass_total, 1, MPI_DOUBLE, MPI_SUM, world);
+  if (mass_total <= 0.0) error->all(FLERR, "fix floe/plate: group {} has no floes", group->names[igroup]);
+}
+
+void FixFloePlate::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+}
+
+/* The plate's velocity from its floes' momenta (all equal after a step of this fix; after
+   read_restart or velocity commands, their mass-weighted mean), then every floe set to it. */
+
+void FixFloePlate::setup(int /*vflag*/)
+{
+  double **v = atom->v;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  double local[2] = {0.0, 0.0};
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      local[0] += rmass[i] * v[i][0];
+      local[1] += rmass[i] * v[i][1];
+    }
+  MPI_Allreduce(local, velocity, 2, MPI_DOUBLE, MPI_SUM, world);
+  velocity[0] /= mass_total;
+  velocity[1] /= mass_total;
+  set_velocities();
+  sum_forces();
+}
+
+void FixFloePlate::setup_post_neighbor()
+{
+  update_body();
+}
+
+void FixFloePlate::post_neighbor()
+{
+  update_body();
+}
+
+void FixFloePlate::update_body()
+{
+  if (atom->nmax > nmax) {
+    memory->destroy(body);
+    nmax = atom->nmax;
+    memory->create(body, nmax, "floe/plate:body");
+  }
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) body[i] = (mask[i] & groupbit) ? 0 : -1;
+}
+
+void FixFloePlate::sum_forces()
+{
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  double local[2] = {0.0, 0.0};
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      local[0] += f[i][0];
+      local[1] += f[i][1];
+    }
+  MPI_Allreduce(local, plate_force, 2, MPI_DOUBLE, MPI_SUM, world);
+}
+
+void FixFloePlate::set_velocities()
+{
+  double **v = atom->v, **omega = atom->omega;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      v[i][0] = velocity[0];
+      v[i][1] = velocity[1];
+      omega[i][2] = 0.0;
+    }
+}
+
+void FixFloePlate::initial_integrate(int /*vflag*/)
+{
+  const double dtfm = dtf / mass_total;
+  velocity[0] += dtfm * plate_force[0];
+  velocity[1] += dtfm * plate_force[1];
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const int *mask = atom->mask;
+  const double dx = dtv * velocity[0], dy = dtv * velocity[1];
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      x[i][0] += dx;
+      x[i][1] += dy;
+      v[i][0] = velocity[0];
+      v[i][1] = velocity[1];
+      omega[i][2] = 0.0;
+    }
+}
+
+void FixFloePlate::final_integrate()
+{
+  sum_forces();
+  const double dtfm = dtf / mass_total;
+  velocity[0] += dtfm * plate_force[0];
+  velocity[1] += dtfm * plate_force[1];
+  set_velocities();
+}
+
+void *FixFloePlate::extract(const char *name, int &dim)
+{
+  if (strcmp(name, "body") == 0) {
+    dim = 1;
+    return body;
+  }
+  if (strcmp(name, "masstotal") == 0) {
+    dim = 1;
+    return &mass_total;
+  }
+  return nullptr;
+}
+
+double FixFloePlate::compute_scalar()
+{
+  return velocity[0];
+}
+
+double FixFloePlate::memory_usage()
+{
+  return (double) nmax * sizeof(int);
+}

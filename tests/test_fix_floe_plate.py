@@ -1,0 +1,55 @@
+"""fix floe/plate (lmp_plugins/fix_floe_plate.cpp): the shear cell's top plate against fix
+rigid single with the same constraints (translation in the plane, no spin)."""
+
+import subprocess
+
+import numpy as np
+import pandas as pd
+from numpy.testing import assert_allclose
+
+from floerheo import config, dumps, lammps_run, shear
+
+from .test_pair_floe2d import _raw
+
+
+def _shear(tmp_path, cfg, pack, lammps_fixes: int, version: str) -> tuple[pd.DataFrame, str]:
+    radii = pd.read_csv(pack / "floes.csv").r_m
+    variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version), radii)
+    variables.update(theta_start=20.0, n_theta=1, spinup_time=4.0, window_time=6.0, dump_contacts=0, dump_frames=0,
+                     timeseries_per_window=40, lammps_fixes=lammps_fixes, data_in="prepared.data")
+    out = tmp_path / f"fixes{lammps_fixes}_{version}"
+    out.mkdir()
+    run = lammps_run.run_deck(lammps_run.INPUTS_DIR / "shear_wall.lmp", variables,
+                              {"timeseries.txt": out / "timeseries.txt"}, out / "log.lammps",
+                              inputs={"prepared.data": pack / "prepared.data"})
+    return dumps.read_timeseries(out / "timeseries.txt"), run.log_text
+
+
+def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack):
+    """Version B (drag on the plate too): the plate's velocity V_top and the cell height L_x2
+    follow fix rigid's to 1e-6 for the first ~4000 steps, the layer's kinetic energy and
+    stress alike; the lean cell runs floe/plate and floe/nve2d, the reference rigid and
+    nve/sphere. Not to the bit: fix rigid places each floe at x_cm + its offset, the plate
+    moves it by dt V, and the last-digit difference of a position (1e-16 of ~100 m) loads a
+    contact of k_n = E h by ~1e-8 of its force; the two then part as any two round-offs of a
+    dense flow do (a half step or a mass wrong would differ by 1e-3 and more)."""
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
+    lean, lean_log = _shear(tmp_path, cfg, prepared_pack, 0, "B")
+    ref, ref_log = _shear(tmp_path, cfg, prepared_pack, 1, "B")
+    fixes = {log: [line.split()[3] for line in text.splitlines() if line.startswith("fix ")]
+             for log, text in (("lean", lean_log), ("ref", ref_log))}
+    assert {"floe/plate", "floe/nve2d"} <= set(fixes["lean"]) and "rigid" not in fixes["lean"]
+    assert {"rigid", "nve/sphere"} <= set(fixes["ref"])
+    early = lean.step.to_numpy() <= 4000
+    assert early.sum() >= 10 and np.abs(ref.v_top_m_s[early]).max() > 1e-2    # the plate moves [m/s]
+    for column in ("v_top_m_s", "v_top_y_m_s", "L_x2_m", "ke_middle_J", "S_xy_Nm"):
+        assert_allclose(lean[column][early], ref[column][early], rtol=1e-6, atol=1e-6 * np.abs(ref[column]).max(),
+                        err_msg=column)
+
+
+def test_refused_without_floes_or_arguments(tmp_path):
+    deck = tmp_path / "plate.lmp"
+    deck.write_text("units si\natom_style sphere\ndimension 2\nboundary p p p\nregion b block 0 1 0 1 -1 1\n"
+                    "create_box 1 b\ngroup none empty\nfix f none floe/plate\nrun 0\n")
+    proc = subprocess.run(lammps_run.command(deck, {}), cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode != 0 and "fix floe/plate: group none has no floes" in (tmp_path / "log.lammps").read_text()
