@@ -45,7 +45,7 @@ set(FLOERHEO_LAMMPS_VERSION "${_day} ${_month_name} ${_year}")
 message(STATUS "floerheo plugins built for LAMMPS ${FLOERHEO_LAMMPS_VERSION} (wheel ${LAMMPS_VERSION})")
 
 add_library(floerheoplugin MODULE floerheo_plugin.cpp fix_floe_drag.cpp fix_floe_remap_y.cpp fix_floe_nve2d.cpp fix_floe_plate.cpp pair_floe2d.cpp bond_floe_joint.cpp
-            compute_floe_overlap.cpp compute_floe_contact_sums.cpp)
+            compute_floe_overlap.cpp compute_floe_contact_sums.cpp compute_floe_layer_sums.cpp)
 target_link_libraries(floerheoplugin PRIVATE LAMMPS::lammps)
 # The wheel's headers live in include/lammps and include each other without a prefix.
 target_include_directories(floerheoplugin PRIVATE ${LAMMPS_INCLUDE_DIR}/lammps)

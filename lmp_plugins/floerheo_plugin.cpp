@@ -6,6 +6,7 @@
 
 #include "bond_floe_joint.h"
 #include "compute_floe_contact_sums.h"
+#include "compute_floe_layer_sums.h"
 #include "compute_floe_overlap.h"
 #include "fix_floe_drag.h"
 #include "fix_floe_nve2d.h"
@@ -65,6 +66,11 @@ static Compute *floe_overlap_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *floe_contact_sums_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeFloeContactSums(lmp, argc, argv);
+}
+
+static Compute *floe_layer_sums_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeFloeLayerSums(lmp, argc, argv);
 }
 
 static Pair *floe2d_creator(LAMMPS *lmp)
@@ -128,5 +134,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe/contact_sums";
   plugin.info = "floerheo contact stress sums (both off-diagonals) and contact lines of the wall cell's layer";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_contact_sums_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "floe/layer_sums";
+  plugin.info = "floerheo per-frame floe sums of the wall cell's layer (in-situ mass, momentum, spin, drag, strip area, bins)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_layer_sums_creator;
   (*register_plugin)(&plugin, lmp);
 }
