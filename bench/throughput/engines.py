@@ -13,7 +13,7 @@ cost per contact-step is the Pair time per contact and step, the contacts counte
 frames of a floe2d run (touching pairs the pair style evaluates: intra-layer pairs of the
 frozen bottom and the rigid top are excluded from the lists). Packs: the default config's
 largest set and the same FSD on 4x the area, prepared here; the published sets of ~9 000 and
-~30 000 floes where the preparation benchmark has prepared them (bench/preparation, read only).
+~30 000 floes where the preparation or the paper-size benchmark has prepared them (read only).
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ class Pack:
 
     label: str
     area_m2: float | None = None
-    source: Path | None = None
+    source: Path | None = None    # alpha~A/beta~B of a published set (see PREPARED_SETS)
     alpha: float = ALPHA
     beta: float = BETA
     spinup_s: float = 20.0
@@ -67,16 +67,19 @@ class Pack:
     repeats: int = 3
 
 
-PREPARED_SETS = Path("/work/main/bench/preparation/work/frictionless_then_friction")
+# Published floe sets prepared by the preparation benchmark, or by the paper-size benchmark (the
+# same config and protocol: config/herman2022.yaml at the standard level), whichever has them.
+PREPARED_SETS = [HERE.parent / "preparation" / "work" / "frictionless_then_friction",
+                 HERE.parent / "paper_scale" / "work" / "results" / "paper_scale"]
 # A shorter spin-up + window than the default config's 100 s + 300 s; the published sets have
 # floes 3x smaller (a 3x shorter time step), so fewer seconds give as many steps.
 PACKS = [
     Pack("default box 400^2 m^2", area_m2=400.0**2),
     Pack("box 800^2 m^2", area_m2=800.0**2),
-    Pack("published alpha 1.4, beta 20 m", source=PREPARED_SETS / "alpha~1.4" / "beta~20", alpha=1.4,
-         spinup_s=5.0, window_s=10.0, repeats=2),
-    Pack("published alpha 2.0, beta 20 m", source=PREPARED_SETS / "alpha~2" / "beta~20", alpha=2.0,
-         spinup_s=2.0, window_s=4.0, repeats=1),
+    Pack("published alpha 1.4, beta 20 m", source=Path("alpha~1.4") / "beta~20", alpha=1.4,
+         spinup_s=10.0, window_s=40.0, repeats=2),
+    Pack("published alpha 2.0, beta 20 m", source=Path("alpha~2") / "beta~20", alpha=2.0,
+         spinup_s=4.0, window_s=16.0, repeats=1),
 ]
 # The former cell, as inputs/shear_wall.lmp and the LIGGGHTS deck ran before the lean cell:
 # (text of the shipped deck, what the former deck had there); each text occurs once.
@@ -87,12 +90,33 @@ FORMER_FORCING = [
 ]
 FORMER_ENFORCE2D = [('if "${contact_pair} != floe2d" then "fix plane all enforce2d"', "fix plane all enforce2d")]
 FORMER_LAMMPS = FORMER_FORCING + FORMER_ENFORCE2D
+# The former cell's fixes besides: LAMMPS's nve/sphere disc and fix rigid single (the deck's
+# reference fixes) instead of floe/nve2d and floe/plate, and the in-situ floe sums as the atom-style
+# variables they were (former/: the two include files as they were, put into a copy of inputs/).
+FORMER_INCLUDES = HERE / "former"
+
+
+def former_inputs(work: Path) -> Path:
+    """A copy of the decks' folder with the former in-situ includes (FORMER_INCLUDES) in it."""
+    tree = work / "former_inputs"
+    if tree.exists():
+        shutil.rmtree(tree)
+    shutil.copytree(INPUTS_DIR, tree)
+    for path in FORMER_INCLUDES.glob("*.lmp"):
+        shutil.copy(path, tree / "include" / path.name)
+    return tree
+
+
+def former_variables(work: Path) -> dict:
+    return {"lammps_fixes": 1, "inputs": str(former_inputs(work))}
 FORMER_LIGGGHTS = [("fix drive top addforce ${fx_floe} ${fy_floe} 0.0", "fix drive top addforce v_fx_floe v_fy_floe 0.0")]
 # LIGGGHTS's 3d contact vectors keep z at 0 in a 2d pack too: its deck could drop enforce2d as
 # floe2d's does; timed as a bound, the cell LIGGGHTS would run with that cut as well.
 NO_ENFORCE2D_LIGGGHTS = [("fix plane all enforce2d\n", "")]
-CELLS = {"former": "former (forcing by variables, enforce2d)",
-         "lean": "lean (forcing as numbers; floe2d without enforce2d)",
+CELLS = {"former": "former (forcing by variables, enforce2d; LAMMPS: nve/sphere, fix rigid, in-situ sums by "
+                   "atom-style variables)",
+         "lean": "lean (forcing as numbers; floe2d: no enforce2d, floe/nve2d, floe/plate, compute "
+                 "floe/layer_sums)",
          "lean, no enforce2d": "LIGGGHTS lean without its enforce2d"}
 # (engine, pair style, law, cell) of every timed variant, in the order they run
 VARIANTS = [
@@ -206,12 +230,26 @@ def pack_folder(pack: Pack) -> Path | None:
         sweep = {"alpha": [pack.alpha], "beta_m": [pack.beta], "pressure_Pa": [PRESSURE], "version": ["A"]}
         return prepared(make_cfg(sweep=sweep, fsd={"total_area_m2": pack.area_m2}), pack.alpha, pack.beta, work)
     if not (work / "prepared.data").exists():
-        if not (pack.source / "prepared.data").exists():
+        found = published_set(pack.source)
+        if found is None:
             return None
         work.mkdir(parents=True, exist_ok=True)
-        for name in ("floes.csv", "fsd.json", "prepared.data"):  # prepared.data last: the copy is complete
-            shutil.copy(pack.source / name, work / name)
+        for name, src in zip(("floes.csv", "fsd.json", "prepared.data"), found):  # prepared.data last
+            shutil.copy(src, work / name)
     return work
+
+
+def published_set(source: Path) -> tuple[Path, Path, Path] | None:
+    """floes.csv, fsd.json and prepared.data of a published set in the first of PREPARED_SETS that
+    has it (the preparation benchmark keeps the three together, the workflow's results apart)."""
+    for root in PREPARED_SETS:
+        together = [root / source / name for name in ("floes.csv", "fsd.json", "prepared.data")]
+        apart = [root / "floes" / source / "floes.csv", root / "floes" / source / "fsd.json",
+                 root / "prepared" / source / "prepared.data"]
+        for files in (together, apart):
+            if all(f.exists() for f in files):
+                return tuple(files)
+    return None
 
 
 def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
@@ -246,8 +284,9 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
             deck = decks[(engine, which)]
             if engine == "LAMMPS":
                 cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": pair})
+                former = former_variables(out) if which == "former" else {}
                 with CpuShare() as cpu:
-                    run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0},
+                    run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0, **former},
                                       publish=LEAN_OUTPUTS, deck=deck)
                 log = run["log"]
             elif with_liggghts:

@@ -6,7 +6,8 @@ the table into README.md.
     .venv/bin/python bench/throughput/modify_costs.py     (after engines.py: it reuses its pack)
 
 The variants are measurements, not production decks: some put back what the lean cell cut
-(the forcing by variables, enforce2d) to show what it cost, one changes the physics (aveforce).
+(the forcing by variables, enforce2d, LAMMPS's integrator and rigid body, the in-situ sums by
+variables) to show what it cost.
 """
 
 from __future__ import annotations
@@ -37,10 +38,10 @@ VARIANTS = [
      "step (stress/atom then tallied every step), instead of numbers set per theta step", engines.FORMER_FORCING),
     ("enforce2d kept (former)", "fix enforce2d as with granular (it re-zeroes z forces and in-plane torques, "
      "zero with this pair style)", engines.FORMER_ENFORCE2D),
-    ("top body by aveforce", "fix rigid single replaced by fix aveforce on the top floes (equal masses only, "
-     "no spin: not the same physics, an upper bound of what rigid costs)",
-     [("fix top_body top rigid single force * on on off torque * off off off",
-       "fix top_integrate top nve/sphere disc\nfix top_body top aveforce NULL NULL NULL")]),
+    ("LAMMPS integrator and rigid body (former)", "fix nve/sphere disc and fix rigid single (-var lammps_fixes 1) "
+     "instead of floe/nve2d and floe/plate", []),
+    ("in-situ sums by atom-style variables (former)", "the frame's floe sums as two dozen atom-style variables and "
+     "reduce computes (bench/throughput/former/) instead of compute floe/layer_sums", []),
 ]
 # Neighbour skin [d_min] instead of numerics.skin_d_min (0.5): fewer listed pairs, more rebuilds.
 SKINS = (0.25, 0.1)
@@ -59,7 +60,9 @@ def main():
     variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
                  "dump_contacts": 0, "dump_frames": 0, "timeseries_per_window": 10, "data_in": "prepared.data"}
     d_min = 2 * radii.min()
-    cases = [(name, what, edits, {}) for name, what, edits in VARIANTS]
+    overrides = {"LAMMPS integrator and rigid body (former)": {"lammps_fixes": 1},
+                 "in-situ sums by atom-style variables (former)": {"inputs": str(engines.former_inputs(work))}}
+    cases = [(name, what, edits, overrides.get(name, {})) for name, what, edits in VARIANTS]
     cases += [(f"skin {k:g} d_min", f"neighbour skin {k:g} d_min instead of {cfg['numerics']['skin_d_min']:g}",
                [], {"skin": k * d_min}) for k in SKINS]
     best: dict[str, dict] = {}
