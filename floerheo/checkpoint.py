@@ -35,7 +35,7 @@ import re
 import shutil
 from pathlib import Path
 
-from . import windows
+from . import plugins, windows
 from .lammps_run import INPUTS_DIR, run_deck
 
 log = logging.getLogger("floerheo")
@@ -54,10 +54,11 @@ def folder_for(out_dir: str | Path) -> Path:
 
 
 def key(deck: Path, variables: dict, inputs: dict) -> str:
-    """sha256 of what the run computes from: the deck and its includes, the variables and
-    the input files' bytes."""
+    """sha256 of what the run computes from: the deck and its includes, the floerheo plugin (its
+    styles write the records a resumed run appends to), the variables and the input files' bytes."""
     h = hashlib.sha256()
-    for f in [Path(deck)] + sorted((INPUTS_DIR / "include").glob("*.lmp")):
+    plugin = Path(plugins.PLUGIN_DIR) / "floerheoplugin.so"
+    for f in [Path(deck)] + sorted((INPUTS_DIR / "include").glob("*.lmp")) + ([plugin] if plugin.is_file() else []):
         h.update(f.read_bytes())
     h.update(json.dumps({k: str(v) for k, v in variables.items() if k not in _NOT_IN_KEY},
                         sort_keys=True).encode())

@@ -35,6 +35,7 @@ FRAME_COLUMNS = ["id", "type", "radius", "x", "y", "vx", "vy", "omegaz"]
 # The wall deck's in-situ records (floerheo/insitu.py): the columns of insitu_<k>.txt after its step (the deck's fix ave/time insitu_frame, in order).
 RECORD_COLUMNS = ["S_11_Nm", "S_12_Nm", "S_21_Nm", "S_22_Nm",  # sum w f_a l_b over contacts [N m]
                   "F_bottom_N", "Z_bottom_Nm", "F_top_N", "Z_top_Nm",  # contact-line sums (absolute x2)
+                  "branch_sum_m", "contacts_weight",  # sum w |l| [m] and sum w: the mean branch length
                   "bottom_shift_m", "thick_m", "z_lo_m", "z_hi_m",
                   "mass_kg", "mz_kg_m", "mzz_kg_m2", "mvx_kg_m_s", "mzvx_kg_m2_s",  # layer floes
                   "rot_J",  # sum over layer floes of M Omega^2, M = m r^2 / 2

@@ -60,16 +60,20 @@ def frame_sums(frames, contacts, cell: dict, cfg: dict, n_bins: int):
             c = contacts.get(fr.step)
             if c is None:
                 raise ValueError(f"no contact frame at step {fr.step}")
-            s = stress.contact_stress(c, 1.0, stress.contact_weights(c))  # sums [N m]
+            w = stress.contact_weights(c)
+            s = stress.contact_stress(c, 1.0, w)  # sums [N m]
             lines = stress.contact_line_heights(c, fr.ids, z)
+            branch_sum, weight = stress.branch_length_sums(c, w)
             row.update(S_11_Nm=s[0, 0], S_12_Nm=s[0, 1], S_21_Nm=s[1, 0], S_22_Nm=s[1, 1],
-                       F_bottom_N=lines["force_bottom_N"], F_top_N=lines["force_top_N"])
+                       F_bottom_N=lines["force_bottom_N"], F_top_N=lines["force_top_N"],
+                       branch_sum_m=branch_sum, contacts_weight=weight)
             if lines["force_bottom_N"] > 0:
                 row["z_lo_m"] = lines["z_bottom_m"]
             if lines["force_top_N"] > 0:
                 row["z_hi_m"] = lines["z_top_m"]
         else:
-            row.update({k: np.nan for k in ("S_11_Nm", "S_12_Nm", "S_21_Nm", "S_22_Nm", "F_bottom_N", "F_top_N")})
+            row.update({k: np.nan for k in ("S_11_Nm", "S_12_Nm", "S_21_Nm", "S_22_Nm", "F_bottom_N", "F_top_N",
+                                            "branch_sum_m", "contacts_weight")})
         z_lo, z_hi = row["z_lo_m"], row["z_hi_m"]
         m, zm, vx, vy = mass[mid], z[mid], fr.vx_m_s[mid], fr.vy_m_s[mid]
         drag_mid, drag_top = drag_sums(fr, z - z_lo, z_hi - z_lo, cfg)
@@ -146,6 +150,8 @@ def series_from_sums(sums: pd.DataFrame, bins: np.ndarray, cell: dict, cfg: dict
                                                          sums.mzvx_kg_m2_s),
         "drag_shear_Pa": (sums.drag_top_N + sums.drag_mid_N).to_numpy() / (L_x1 * h) if drag else 0.0,
         "v_fluct_rms_m_s": np.sqrt((dvx2 + dvy2).sum(1) / b["n"].sum(1)),
+        # Mean distance between the centres of touching floes [m] (NaN: no contact sums, or none).
+        "branch_length_m": (sums.branch_sum_m / sums.contacts_weight.where(sums.contacts_weight > 0)).to_numpy(),
     })
     count = b["n"].sum(0)
     with np.errstate(invalid="ignore", divide="ignore"):

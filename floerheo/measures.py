@@ -29,7 +29,8 @@ GROUP = ["shear_mode", "alpha", "beta", "pressure_target_Pa", "version"]
 # inertial number, what the length is).
 LENGTHS = {"inertial_number_closed_form": "closed-form d_a (untruncated FSD)",
            "inertial_number_truncated": "truncated d_a (the FSD's cut-offs)",
-           "inertial_number_sample": "sample d_a (the floes drawn)"}
+           "inertial_number_sample": "sample d_a (the floes drawn)",
+           "inertial_number_branch": "mean branch length of contacts (the window's touching floes)"}
 
 
 def sheared(rows: pd.DataFrame) -> pd.DataFrame:

@@ -249,6 +249,7 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
         "mu_t": float((tau_c.mean() + tau_k) / (p_mean + p_k + p_rot)),
         "phi": float(series.phi.mean()), "phi_se": blocking.block_standard_error(series.phi.to_numpy()),
         "v_fluct_rms_m_s": float(series.v_fluct_rms_m_s.mean()),
+        "branch_length_m": float(series.branch_length_m.mean()),
         "drag_shear_Pa": float(series.drag_shear_Pa.mean()), "tau_expected_Pa": tau_expected,
         "momentum_balance": float((tau_c.mean() + tau_k) / tau_expected) if theta else np.nan,
         # Spec section 4: quasi-static where the variance of V_top exceeds its mean.
@@ -261,6 +262,10 @@ def window_row(series: pd.DataFrame, cstress: pd.DataFrame, win: pd.DataFrame, c
     }
     rates = {"layer": (row["gamma_dot_layer_per_s"], row["gamma_dot_layer_se"]), "boundary": (gamma_dot, se_gamma)}
     row.update(inertial_columns(lengths_m, rates, rho, p_mean, se_p, cfg))
+    # I with the mean branch length of the window's contacts in place of d_a (the length that a
+    # contact-scale argument would pick; compared with the d_a's in floerheo.measures).
+    row["inertial_number_branch"] = (float(row["branch_length_m"] * row["shear_rate_per_s"] * np.sqrt(rho / p_mean))
+                                     if p_mean > 0 else np.nan)
     row.update(usability(row, -row["sigma_c_22_Pa"] / p_target, row["layer_height_m"], cfg, radius_ratio))
     return row
 

@@ -58,7 +58,7 @@ NAMED_UNITS = {
         "alpha", "n_floes", "size_span", "stiffness_scale", "stiffness_number", "dt_safety", "fsd_seed",
         "theta_index", "rate_index", "phase", "step", "n_frames", "mu", "mu_t", "phi", "momentum_balance",
         "sigma_t_22_over_p", "sigma_22_over_p", "inertial_number", "inertial_number_target",
-        "inertial_number_truncated", "inertial_number_sample", "inertial_number_closed_form",
+        "inertial_number_truncated", "inertial_number_sample", "inertial_number_closed_form", "inertial_number_branch",
         "inertial_number_layer_rate", "inertial_number_boundary_rate", "floes_across_layer", "strain",
         "strain_window", "spinup_strain", "window_end_mu_se", "x2_over_H", "n_samples", "v_top_n_effective", "bin_index", "window", "id", "type",
         "phi_max", "drag_share")},

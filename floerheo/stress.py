@@ -35,6 +35,14 @@ def contact_stress(contacts: np.ndarray, area_m2: float, weights: np.ndarray | N
     return np.einsum("n,na,nb->ab", w, f, branch) / area_m2
 
 
+def branch_length_sums(contacts: np.ndarray, weights: np.ndarray | None = None) -> tuple[float, float]:
+    """sum_n w_n |l_n| [m] and sum_n w_n over the contacts (weights as :func:`contact_weights`):
+    their ratio is the mean branch length, the mean distance between the centres of touching
+    floes (what compute floe/contact_sums sums in its values 9 and 10)."""
+    w = np.ones(contacts.shape[0]) if weights is None else weights
+    return (float(np.sum(w * np.hypot(contacts[:, _C["dx"]], contacts[:, _C["dy"]]))), float(np.sum(w)))
+
+
 def kinetic_stress(mass_kg, vx_fluct, vy_fluct, area_m2: float) -> np.ndarray:
     """Translational kinetic stress -(1/V) sum m u'_a u'_b (2x2, N/m); u' is the
     fluctuation about the mean velocity profile (chosen by the caller)."""

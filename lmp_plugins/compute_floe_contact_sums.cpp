@@ -72,6 +72,8 @@ void ComputeFloeContactSums::compute_vector()
     const double branch[2] = {-f[n][4], -f[n][5]};
     for (int a = 0; a < 2; a++)
       for (int b = 0; b < 2; b++) local[2 * a + b] += w * force[a] * branch[b];
+    local[8] += w * sqrt(branch[0] * branch[0] + branch[1] * branch[1]);
+    local[9] += w;
     // Contacts through the layer's lower or upper boundary: x2 force on the layer floe, and
     // its moment about x2 = 0 at the branch vector's midpoint.
     for (int side = 0; side < 2; side++) {

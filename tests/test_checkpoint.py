@@ -209,6 +209,24 @@ def test_a_checkpoint_of_other_inputs_is_discarded(tmp_path):
     assert sorted(f.name for f in folder.iterdir()) == [checkpoint.KEY]
 
 
+def test_key_covers_the_deck_the_variables_the_inputs_and_the_plugin(tmp_path, monkeypatch):
+    """A rebuilt plugin (its computes write the records a resumed run appends to) is another key."""
+    from floerheo import plugins
+    from floerheo.lammps_run import INPUTS_DIR
+
+    deck, pack = INPUTS_DIR / "shear_wall.lmp", tmp_path / "pack.data"
+    pack.write_text("pack")
+    monkeypatch.setattr(plugins, "PLUGIN_DIR", tmp_path)
+    (tmp_path / "floerheoplugin.so").write_bytes(b"build 1")
+    base = checkpoint.key(deck, {"theta": 1}, {"pack": pack})
+    assert checkpoint.key(deck, {"theta": 1, "checkpoint_s": 5}, {"pack": pack}) == base  # how it is cut: same
+    assert checkpoint.key(deck, {"theta": 2}, {"pack": pack}) != base
+    (tmp_path / "floerheoplugin.so").write_bytes(b"build 2")
+    assert checkpoint.key(deck, {"theta": 1}, {"pack": pack}) != base
+    pack.write_text("other pack")
+    assert len({base, checkpoint.key(deck, {"theta": 1}, {"pack": pack})}) == 2
+
+
 def test_dumps_are_cut_before_the_restart_step(tmp_path):
     def block(step):
         return f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id\n1\n"

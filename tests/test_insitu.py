@@ -91,6 +91,22 @@ def test_records_are_sums_of_the_frames(sheared_run, test_cfg):
     assert np.all(np.abs(record.S_12_Nm - record.S_21_Nm) > 1e-6 * np.abs(record.S_12_Nm))
 
 
+def test_mean_branch_length_and_its_inertial_number(sheared_run, prepared_pack, test_cfg):
+    """Each window's mean branch length lies between the shortest and longest branch of its
+    contacts (the contact frames), and I with it is l gamma_dot sqrt(rho / p_c)."""
+    info = json.loads((prepared_pack / "fsd.json").read_text())
+    steps, _ = reduce.reduce_run(sheared_run, info, test_cfg)
+    counts = dumps.wall_counts(dumps.read_cell(sheared_run / "cell.json"))
+    col = {name: k for k, name in enumerate(dumps.CONTACT_COLUMNS)}
+    for k, row in steps.iterrows():
+        contacts = dumps.read_contacts(sheared_run / f"contacts_{k}.dump", counts.frames[k])
+        lengths = np.concatenate([np.hypot(c[:, col["dx"]], c[:, col["dy"]]) for c in contacts.values()])
+        assert lengths.min() < row.branch_length_m < lengths.max()
+        assert 0.9 * info["d_min_m"] < row.branch_length_m < info["d_max_m"]  # two smallest to two largest
+        assert_allclose(row.inertial_number_branch, row.branch_length_m * row.shear_rate_per_s
+                        * np.sqrt(test_cfg["floe"]["density_kg_m3"] / row.p_c_Pa), rtol=1e-12)
+
+
 def test_default_outputs_are_the_records_only(raw_default_cfg, test_cfg):
     """The default config writes no floe or contact frames; asking for them adds them."""
     cfg = config.validate(copy.deepcopy(raw_default_cfg))

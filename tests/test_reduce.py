@@ -138,14 +138,15 @@ def test_drag_term_of_version_b(cfg):
 
 
 def window(theta=np.degrees(np.arctan(0.5)), v_top=2.0 + 0.1 * ALT16, p=6000 + 100 * ALT,
-           tau=3000 + 60 * PAIRS, s22=-5940.0, phi=0.8, layer_rate=0.03 + 0.001 * ALT, drag=0.0):
+           tau=3000 + 60 * PAIRS, s22=-5940.0, phi=0.8, layer_rate=0.03 + 0.001 * ALT, drag=0.0,
+           branch=12.0 + 0.5 * ALT):
     """Series for window_row: 8 frames, len(v_top) top-body samples over 70 s, L_x2 = 100 m, layer
     height 50 m."""
     n = 8
     series = pd.DataFrame({"p_c_Pa": p, "tau_c_Pa": tau, "sigma_c_11_Pa": -2 * p - s22, "sigma_c_22_Pa": s22,
                            "tau_c_antisym_Pa": 0.0, "p_k_Pa": 0.0, "tau_k_Pa": 0.0, "p_rot_Pa": 0.0, "sigma_k_22_Pa": -30.0, "phi": phi,
                            "v_fluct_rms_m_s": 0.0, "layer_height_m": 50.0, "gamma_dot_layer_per_s": layer_rate,
-                           "drag_shear_Pa": drag}, index=range(n))
+                           "drag_shear_Pa": drag, "branch_length_m": branch}, index=range(n))
     win = pd.DataFrame({"time_s": np.linspace(0.0, 70.0, len(v_top)), "theta_deg": theta, "v_top_m_s": v_top,
                         "L_x2_m": 100.0})
     return series, win
@@ -178,6 +179,8 @@ def test_window_row_closed_forms(cfg):
                     [10.0 * 0.03 * scale, 9.0 * 0.03 * scale, 15.0 * 0.03 * scale])
     assert_allclose([r["inertial_number_layer_rate"], r["inertial_number_boundary_rate"]],
                     [10.0 * 0.03 * scale, 10.0 * 0.02 * scale])
+    # The mean branch length (12 m) in place of d_a, with the configured rate.
+    assert_allclose([r["branch_length_m"], r["inertial_number_branch"]], [12.0, 12.0 * 0.03 * scale])
     assert_allclose([r["phi"], r["sigma_22_over_p"], r["sigma_t_22_over_p"], r["floes_across_layer"]],
                     [0.8, 0.99, 0.995, 5.0])
     assert_allclose([r["tau_expected_Pa"], r["momentum_balance"]], [3000.0, 1.0])
@@ -361,7 +364,8 @@ STEPS_COLUMNS = sorted("""theta_index theta_deg n_frames window_s v_top_mean v_t
     inertial_number_se inertial_number_truncated inertial_number_sample inertial_number_closed_form
     inertial_number_layer_rate inertial_number_boundary_rate sigma_22_over_p pressure_held phi_valid
     floes_across_layer enough_floes phi_max drag_share homogeneous_shear usable unusable_reason""".split())
-WALL_ONLY = sorted("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance".split())
+WALL_ONLY = sorted(("layer_height_m sigma_t_22_over_p drag_shear_Pa tau_expected_Pa momentum_balance branch_length_m "
+                    "inertial_number_branch").split())
 # How each theta step was cut (reduce.run_length_columns): reduce_run adds them to window_row's.
 RUN_LENGTH = sorted("spinup_end_reason spinup_strain window_end_reason window_end_mu_se no_flow".split())
 

@@ -81,6 +81,16 @@ def test_contact_stress_of_no_contact_one_contact_and_unweighted():
     assert_allclose(stress.contact_weights(boundary), [0.5, 0.5, 0.0])
 
 
+def test_branch_length_sums_by_hand():
+    """sum w |l| and sum w: branches (3, 4) m and (-6, 8) m, the second through the boundary (w 1/2)."""
+    c = np.zeros((2, len(dumps.CONTACT_COLUMNS)))
+    col = {name: k for k, name in enumerate(dumps.CONTACT_COLUMNS)}
+    c[:, col["dx"]], c[:, col["dy"]] = [3.0, -6.0], [4.0, 8.0]
+    assert stress.branch_length_sums(c) == (15.0, 2.0)
+    total, weight = stress.branch_length_sums(c, np.array([1.0, 0.5]))
+    assert (total, weight) == (10.0, 1.5)  # mean branch length 6.67 m
+
+
 def test_binned_mean_velocity_edges_empty_bins_and_weights():
     """Mass-weighted bin means; floes outside the edges go to the end bins; an empty bin takes
     the linear interpolation between its filled neighbours' centres (unequal bins here)."""
