@@ -167,8 +167,10 @@ def measure_lines(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict | Non
         out += _table(band, {"floe_set": "floe set", "n_points": "points", "n_outside": "outside"}, f"outside_band_{v}")
     out += ["**Which length collapses the floe sets' mu(I) onto one curve**: one law without floe-set offsets fitted "
             "to the same steady points with I from each length; the smaller the scatter about it (reduced chi2, rms "
-            "of (mu - law) / mu_se), the better the collapse. The mean branch length of contacts is not among them: "
-            "the reduce stage does not yet write it.", ""]
+            "of (mu - law) / mu_se), the better the collapse." + (
+                "" if "inertial_number_branch" in rows else
+                " The mean branch length of contacts is not among them: these groups ran before the wall cell "
+                "summed it (compute floe/contact_sums, values 9-10); a rerun of the groups adds it."), ""]
     for v in sorted(rows.version.unique()):
         out += [f"Version {v}:", ""]
         out += _table(measures.length_collapse(rows[rows.version == v]),
