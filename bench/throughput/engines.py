@@ -296,6 +296,12 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
             else:
                 continue
             _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which, cpu.share))
+        if pack.source is not None:    # the published sizes: the default cell on 2 ranks too
+            cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": "floe2d"})
+            out = work / "lammps_floe2d_default_lean_2_ranks"
+            run = timed_shear(cfg, folder, out, group, extra={**lean, "dump_frames": 0}, publish=LEAN_OUTPUTS,
+                              mpi_tasks=2)
+            _keep(best, _row("LAMMPS", "floe2d", DEFAULT_LAW, pack.label, run["log"], 2, contacts))
     return list(best.values())
 
 
@@ -304,13 +310,14 @@ def pack_dir(label: str) -> Path:
 
 
 def _keep(best: dict, row: dict) -> None:
-    key = (row["engine"], row["pair"], row["law"], row["cell"])
+    key = (row["engine"], row["pair"], row["law"], row["cell"], row["mpi_tasks"])
     row["repeats"] = best.get(key, {}).get("repeats", 0) + 1
     if key not in best or row["seconds"] < best[key]["seconds"]:
         best[key] = row
     else:
         best[key]["repeats"] = row["repeats"]
-    print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['ns_per_floe_step']:.1f} ns/floe-step",
+    print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['mpi_tasks']} rank(s)",
+          f"{row['ns_per_floe_step']:.1f} ns/floe-step",
           f"(CPU share {row['cpu_share']:.2f})", flush=True)
 
 

@@ -208,20 +208,22 @@ def engine_section(result: dict) -> list[str]:
         "pack: " + ", ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
         "every absolute number is inflated and noisy; the ratios of variants run in turn are the reliable part.",
         "",
-        "| pack | engine | pair style | law | cell | floes | steps | contacts | ns / floe-step | ns / contact-step | "
-        "Pair % | Neigh % | Comm % | Modify % |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| pack | engine | pair style | law | cell | ranks | floes | steps | contacts | ns / floe-step | "
+        "ns / contact-step | Pair % | Neigh % | Comm % | Modify % |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
         p = r["percent"]
         lines.append(f"| {r['pack']} | {r['engine']} | {r['pair']} | {r['law'].split(' (')[0]} | {r['cell']} | "
+                     f"{r.get('mpi_tasks', 1)} | "
                      f"{r['atoms']} | {r['steps']} | {r['contacts']:.0f} | {r['ns_per_floe_step']:.1f} | "
                      f"{r['ns_per_contact_step']:.1f} | "
                      + " | ".join(f"{p[k]:.1f}" for k in ("Pair", "Neigh", "Comm", "Modify")) + " |")
     lines += ["", "Laws: default = coeff_restitution, x_gamma_t 0.5 (the project's); matched = mass_velocity, no "
               "tangential damping (what LIGGGHTS's hooke/stiffness computes).", "",
               "Speed ratios (per floe-step, same pack; > 1: the first is faster):", ""]
-    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows}
+    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows
+          if r.get("mpi_tasks", 1) == 1}
     lig = ("LIGGGHTS 3.8", "gran hooke/stiffness")
     comparisons = [
         ("default cell against the former default cell (granular, former)",
@@ -262,6 +264,13 @@ def engine_section(result: dict) -> list[str]:
         lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
                   f"{'met' if met else 'not met'}** (lowest {min(against_liggghts):.2f}x over the "
                   f"{len(against_liggghts)} packs measured)."]
+    two = [(r, by.get((r["pack"], "LAMMPS", "floe2d", "default", "lean"))) for r in rows if r.get("mpi_tasks", 1) == 2]
+    for r2, r1 in two:
+        if r1:
+            ratio = r2["ns_per_floe_step"] / r1["ns_per_floe_step"]
+            lines.append(f"- default cell on 2 ranks, {r2['pack']}: {r2['ns_per_floe_step']:.1f} ns of core-time per "
+                         f"floe-step against {r1['ns_per_floe_step']:.1f} on one (x{ratio:.2f}: a wall-time speed-up "
+                         f"of {2 / ratio:.2f} on 2 cores).")
     if result.get("not_measured"):
         lines += ["", "Not measured: " + ", ".join(result["not_measured"]) + " (their prepared packs from "
                   "`bench/preparation` did not exist when this command ran)."]
