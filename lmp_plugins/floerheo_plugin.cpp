@@ -6,8 +6,11 @@
 
 #include "bond_floe_joint.h"
 #include "compute_floe_contact_sums.h"
+#include "compute_floe_layer_sums.h"
 #include "compute_floe_overlap.h"
 #include "fix_floe_drag.h"
+#include "fix_floe_nve2d.h"
+#include "fix_floe_plate.h"
 #include "fix_floe_remap_y.h"
 #include "pair_floe2d.h"
 
@@ -45,6 +48,16 @@ static Fix *floe_remap_y_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixFloeRemapY(lmp, argc, argv);
 }
 
+static Fix *floe_nve2d_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFloeNVE2d(lmp, argc, argv);
+}
+
+static Fix *floe_plate_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixFloePlate(lmp, argc, argv);
+}
+
 static Compute *floe_overlap_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeFloeOverlap(lmp, argc, argv);
@@ -53,6 +66,11 @@ static Compute *floe_overlap_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *floe_contact_sums_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeFloeContactSums(lmp, argc, argv);
+}
+
+static Compute *floe_layer_sums_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeFloeLayerSums(lmp, argc, argv);
 }
 
 static Pair *floe2d_creator(LAMMPS *lmp)
@@ -84,6 +102,16 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_remap_y_creator;
   (*register_plugin)(&plugin, lmp);
 
+  plugin.name = "floe/nve2d";
+  plugin.info = "floerheo in-plane velocity-Verlet of floes as discs (nve/sphere disc, 2d only)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_nve2d_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "floe/plate";
+  plugin.info = "floerheo top plate: floes translating as one body in the plane (fix rigid single, no spin)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_plate_creator;
+  (*register_plugin)(&plugin, lmp);
+
   plugin.style = "pair";
   plugin.name = "floe2d";
   plugin.info = "floerheo 2d floe contact law (pair_style granular's hooke + linear_history, in-plane)";
@@ -106,5 +134,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "floe/contact_sums";
   plugin.info = "floerheo contact stress sums (both off-diagonals) and contact lines of the wall cell's layer";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_contact_sums_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "floe/layer_sums";
+  plugin.info = "floerheo per-frame floe sums of the wall cell's layer (in-situ mass, momentum, spin, drag, strip area, bins)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &floe_layer_sums_creator;
   (*register_plugin)(&plugin, lmp);
 }
