@@ -59,7 +59,7 @@ NeighHistoryView *history_view(Fix *fix)
 
 PairFloe2d::PairFloe2d(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), cut_global(-1.0), fix_history(nullptr), fix_rigid(nullptr),
-    freeze_group_bit(0), mass_contact(nullptr), nmax_contact(0), touching(nullptr), maxtouching(0), maxrad_dynamic(nullptr),
+    freeze_group_bit(0), mass_contact(nullptr), nmax_contact(0), maxrad_dynamic(nullptr),
     maxrad_frozen(nullptr), neighprev(0), layout_checked(0)
 {
   single_enable = 1;
@@ -92,7 +92,6 @@ PairFloe2d::~PairFloe2d()
     delete[] maxrad_frozen;
   }
   memory->destroy(mass_contact);
-  memory->destroy(touching);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -417,40 +416,25 @@ void PairFloe2d::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
 
-    // First the distance test of every listed partner, without a branch, collecting the
-    // touching ones: whether a listed pair touches is close to random, and a mispredicted
-    // branch per listed pair cost more than the test itself.
-    if (jnum > maxtouching) {
-      maxtouching = jnum;
-      memory->destroy(touching);
-      memory->create(touching, maxtouching, "pair:touching");
-    }
-    int ntouching = 0;
     for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0], dy = yi - x[j][1];
-      const double radsum = radi + radius[j];
-      const int touch_now = (dx * dx + dy * dy < radsum * radsum) & (special_lj[sbmask(jlist[jj])] != 0.0);
-      touching[ntouching] = jj;
-      ntouching += touch_now;
-      if (touch[jj] & !touch_now) {
-        // apart: forget the spring (a zero history is what a new contact starts from)
-        double *history = &allhistory[NHISTORY * jj];
-        history[0] = history[1] = 0.0;
-      }
-      touch[jj] = touch_now;
-    }
-
-    for (int t = 0; t < ntouching; t++) {
-      const int jj = touching[t];
       int j = jlist[jj];
       const double factor_lj = special_lj[sbmask(j)];
       j &= NEIGHMASK;
+      if (factor_lj == 0) continue;
 
       const double dx = xi - x[j][0], dy = yi - x[j][1];
       const double rsq = dx * dx + dy * dy;
       const double radsum = radi + radius[j];
       double *history = &allhistory[NHISTORY * jj];
+      if (rsq >= radsum * radsum) {
+        // apart: forget the spring (a zero history is what a new contact starts from)
+        if (touch[jj]) {
+          touch[jj] = 0;
+          history[0] = history[1] = 0.0;
+        }
+        continue;
+      }
+      touch[jj] = 1;
 
       const Law &c = law[itype][type[j]];
       const ContactForce cf = contact(i, j, c, dx, dy, rsq, radsum, history, update_history);

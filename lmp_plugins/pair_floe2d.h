@@ -63,8 +63,6 @@ class PairFloe2d : public Pair {
   double *mass_contact;                 // per floe (and ghost): its mass in m_eff, the body's for a
                                         // floe of a rigid body, minus its own for a frozen one [kg]
   int nmax_contact;
-  int *touching;                        // listed partners of one floe that touch it (compute)
-  int maxtouching;
   double *maxrad_dynamic, *maxrad_frozen;  // largest radius per type [m]
   int neighprev;                        // where single() found the last partner
   int layout_checked;
