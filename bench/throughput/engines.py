@@ -74,8 +74,8 @@ PREPARED_SETS = [HERE.parent / "preparation" / "work" / "frictionless_then_frict
 # A shorter spin-up + window than the default config's 100 s + 300 s; the published sets have
 # floes 3x smaller (a 3x shorter time step), so fewer seconds give as many steps.
 PACKS = [
-    Pack("default box 400^2 m^2", area_m2=400.0**2),
-    Pack("box 800^2 m^2", area_m2=800.0**2),
+    Pack("default box 400^2 m^2", area_m2=400.0**2, repeats=5),
+    Pack("box 800^2 m^2", area_m2=800.0**2, repeats=5),
     Pack("published alpha 1.4, beta 20 m", source=Path("alpha~1.4") / "beta~20", alpha=1.4,
          spinup_s=10.0, window_s=40.0, repeats=2),
     Pack("published alpha 2.0, beta 20 m", source=Path("alpha~2") / "beta~20", alpha=2.0,
@@ -175,10 +175,8 @@ def _contacts(frames_path: Path, L_x1_m: float) -> float:
 
 
 class CpuShare:
-    """CPU time / wall time of the engine processes run inside a ``with`` block (user + system
-    time of waited-for children): on a machine loaded beyond its cores an engine gets a share
-    of a core, and its `Loop time` (wall) counts the other jobs' turns too. (For LAMMPS it
-    includes its Python launcher's start: LAMMPS's own per-loop CPU use is used instead.)"""
+    """CPU time (``cpu``, user + system of waited-for children) and CPU time / wall time
+    (``share``) of the engine processes run inside a ``with`` block."""
 
     def __enter__(self):
         self.t0, self.r0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -186,19 +184,36 @@ class CpuShare:
 
     def __exit__(self, *exc):
         r = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = (r.ru_utime - self.r0.ru_utime) + (r.ru_stime - self.r0.ru_stime)
-        self.share = min(1.0, cpu / (time.perf_counter() - self.t0))
+        self.cpu = (r.ru_utime - self.r0.ru_utime) + (r.ru_stime - self.r0.ru_stime)
+        self.share = min(1.0, self.cpu / (time.perf_counter() - self.t0))
 
 
-def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts, cell="lean", cpu_share=1.0):
+def liggghts_loop_cpu(base, folder, gamma_n, cell, out, deck) -> tuple[float, float]:
+    """Core-seconds of LIGGGHTS's timed loops, and its process's CPU share: the CPU time of the
+    run less that of the same deck with no steps (its start: reading the pack, setting up).
+    LIGGGHTS prints no per-loop CPU use, and its process idles for part of its start (0.3 s
+    of a 0.4 s start measured here), so its loops' wall time times the process's CPU share
+    (what this benchmark took before) charged it 0.65-0.86 of its loops' cost."""
+    with CpuShare() as start:
+        run_liggghts(base, folder, THETA, gamma_n, {**cell, "n_spinup": 0, "n_window": 0}, out / "start", deck=deck)
+    with CpuShare() as full:
+        run_liggghts(base, folder, THETA, gamma_n, cell, out, deck=deck)
+    return max(full.cpu - start.cpu, 0.0), full.share
+
+
+def _row(engine, pair, law, pack_label, log, mpi_tasks, contacts, cell="lean", loop_cpu: float | None = None):
     """One timed run's core-seconds of its timed loops: LAMMPS's own CPU use of each loop
-    (printed after it), or, for LIGGGHTS (which prints none), the loops' wall time times the
-    process's CPU share ``cpu_share`` (taken as even over the run, its setup short)."""
+    (printed after it), or, for LIGGGHTS (which prints none), ``loop_cpu`` (liggghts_loop_cpu)."""
     loops = [lt for lt in loop_times(log) if lt[1] > 0]
     steps = sum(lt[1] for lt in loops)
     wall = mpi_tasks * sum(lt[0] for lt in loops)
     own = [cpu for cpu, n in loop_cpu_seconds(log) if n > 0]
-    seconds = mpi_tasks * sum(own) if len(own) == len(loops) else wall * cpu_share  # core-seconds
+    if len(own) == len(loops):
+        seconds = mpi_tasks * sum(own)  # core-seconds
+    elif loop_cpu is not None:
+        seconds = loop_cpu
+    else:
+        raise ValueError(f"{engine}: no per-loop CPU use in its log and no loop CPU measured")
     atoms = loops[-1][2]
     sections = {k: mpi_tasks * v for k, v in _timing_sections(log).items()}
     if "Modify" not in sections and "Other" in sections:
@@ -285,17 +300,17 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
             if engine == "LAMMPS":
                 cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": pair})
                 former = former_variables(out) if which == "former" else {}
-                with CpuShare() as cpu:
-                    run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0, **former},
-                                      publish=LEAN_OUTPUTS, deck=deck)
+                run = timed_shear(cfg, folder, out, group, extra={**lean, **laws[law], "dump_frames": 0, **former},
+                                  publish=LEAN_OUTPUTS, deck=deck)
                 log = run["log"]
             elif with_liggghts:
-                with CpuShare() as cpu:
-                    run_liggghts(base, folder, THETA, gamma_n, cell, out, deck=deck)
+                loop_cpu, _ = liggghts_loop_cpu(base, folder, gamma_n, cell, out, deck)
                 log = (out / "log.liggghts").read_text()
+                _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which, loop_cpu))
+                continue
             else:
                 continue
-            _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which, cpu.share))
+            _keep(best, _row(engine, pair, law, pack.label, log, 1, contacts, which))
         if pack.source is not None:    # the published sizes: the default cell on 2 ranks too
             cfg = make_cfg(sweep=sweep, shear=shear_s, numerics={"contact_pair": "floe2d"})
             out = work / "lammps_floe2d_default_lean_2_ranks"

@@ -70,11 +70,9 @@ def main():
         for name, what, edits, overrides in cases:
             deck = engines.variant_deck(DECK, edits, work / name.replace(" ", "_").replace("(", "").replace(")", "")
                                         / "shear_wall.lmp")
-            with engines.CpuShare() as cpu:
-                run = run_deck(deck, {**variables, **overrides}, {n: deck.parent / n for n in LEAN_OUTPUTS},
-                               deck.parent / "log.lammps", inputs={"prepared.data": pack / "prepared.data"})
-            row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"),
-                               cpu_share=cpu.share)
+            run = run_deck(deck, {**variables, **overrides}, {n: deck.parent / n for n in LEAN_OUTPUTS},
+                           deck.parent / "log.lammps", inputs={"prepared.data": pack / "prepared.data"})
+            row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"))
             row["variant"], row["change"] = name, what
             row["modify_ns_per_floe_step"] = row["ns_per_floe_step"] * row["percent"]["Modify"] / 100
             if name not in best or row["seconds"] < best[name]["seconds"]:

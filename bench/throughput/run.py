@@ -160,32 +160,40 @@ def modify_section(result: dict) -> list[str]:
         lines.append(f"| {r['variant']} | {r['change'] or '-'} | {r['ns_per_floe_step']:.1f} | "
                      f"{r['modify_ns_per_floe_step']:.1f} | {r['percent']['Modify']:.1f} | "
                      f"{r['ns_per_floe_step'] - base['ns_per_floe_step']:+.1f} |")
-    lines += ["", "Reading:", ""] + MODIFY_READING + ["", "Raw numbers: `modify_costs.json`."]
+    lines += ["", "Reading:", ""] + modify_reading(rows) + ["", "Raw numbers: `modify_costs.json`."]
     return lines
 
 
-# What the Modify table says (written from the committed numbers; update with them).
-MODIFY_READING = [
-    "- **Forcing as numbers** (shipped): `fix addforce` with equal-style variables evaluates them every step "
-    "and then calls `addstep_compute(step + 1)`, which makes every time-dependent compute current at the next "
-    "step: `compute stress/atom` of the time series then had the per-atom virial tallied on every step (pair "
-    "and fix rigid), not only on sample steps. The force is constant within a theta step, so the deck passes "
-    "it as numbers (`%.17g`, the double itself) and sets them again at each theta step: 12 ns / floe-step of "
-    "55 saved. The creep case of `tests/test_shear.py::test_steady_flag_on_an_accelerating_and_a_creeping_cell` "
-    "moved from theta = 10 deg (near this pack's yield point, where a trajectory differing at round-off "
-    "flows) to 5 deg, clearly creeping on every trajectory tried.",
-    "- **enforce2d dropped with floe2d** (shipped): it only re-zeroed what is zero; 2 ns / floe-step, small "
-    "but dearer in each of the 5 repeats run side by side. "
-    "`tests/test_pair_floe2d.py::test_shear_cell_stays_in_plane_without_enforce2d` checks z, v_z, f_z, "
-    "omega_x, omega_y and the in-plane torques stay exactly 0 through a version-B shear run; granular keeps "
-    "the fix.",
-    "- **Rigid top body**: `aveforce` (with its own integration of the top floes) costs more, +7 ns, and is "
-    "not the same physics (equal masses, no rotation): `fix rigid` stays, no lever.",
-    "- **Neighbour skin** below 0.5 d_min: fewer listed pairs but more rebuilds; +1 ns at 0.25 d_min, +3 ns "
-    "at 0.1 d_min: no lever, dropped.",
-    "- The guard (evaluated every 2 contact times; its cost was within the noise in an earlier run of this "
-    "table) was not varied here.",
-]
+def modify_reading(rows: list[dict]) -> list[str]:
+    """What the Modify table says, each variant's cost taken from the rows."""
+    base = rows[0]["ns_per_floe_step"]
+    cost = {r["variant"]: r["ns_per_floe_step"] - base for r in rows}
+
+    def c(name):
+        return f"{cost[name]:+.1f} ns / floe-step" if name in cost else "not measured"
+
+    return [
+        f"- **Forcing as numbers** (shipped; put back: {c('forcing by variables (former)')}): `fix addforce` "
+        "with equal-style variables evaluates them every step and then calls `addstep_compute(step + 1)`, "
+        "which makes every time-dependent compute current at the next step: `compute stress/atom` of the time "
+        "series then had the per-atom virial tallied on every step, not only on sample steps. The force is "
+        "constant within a theta step, so the deck passes it as numbers (`%.17g`, the double itself) and sets "
+        "them again at each theta step.",
+        f"- **enforce2d dropped with floe2d** (shipped; kept: {c('enforce2d kept (former)')}): it only "
+        "re-zeroed what is zero. `tests/test_pair_floe2d.py::test_shear_cell_stays_in_plane_without_enforce2d` "
+        "checks z, v_z, f_z, omega_x, omega_y and the in-plane torques stay exactly 0; granular keeps the fix.",
+        f"- **floe/nve2d and floe/plate** (shipped; LAMMPS's nve/sphere and fix rigid instead: "
+        f"{c('LAMMPS integrator and rigid body (former)')}): the in-plane integrator with its per-floe factors "
+        "set once per neighbour build (the same trajectory to the bit) and the top body's translation without "
+        "fix rigid's per-floe body frame (the flows part only at round-off).",
+        f"- **compute floe/layer_sums** (shipped; the atom-style variables instead: "
+        f"{c('in-situ sums by atom-style variables (former)')}): the frame's floe sums in one pass; the "
+        "variables were parsed again at every frame and each evaluated the layer's height per reference.",
+        f"- **Neighbour skin** below 0.5 d_min: fewer listed pairs but more rebuilds ({c('skin 0.25 d_min')} "
+        f"at 0.25 d_min, {c('skin 0.1 d_min')} at 0.1 d_min): no lever, dropped.",
+        "- The guard (every 2 contact times) was not varied here; its overlap compute loops over the neighbour "
+        "list once per check.",
+    ]
 
 
 def engine_section(result: dict) -> list[str]:
@@ -259,11 +267,6 @@ def engine_section(result: dict) -> list[str]:
                     against_liggghts.append(ratio)
         if parts:
             lines.append(f"- {text}: " + "; ".join(parts) + ".")
-    if against_liggghts:
-        met = min(against_liggghts) >= 1.5
-        lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
-                  f"{'met' if met else 'not met'}** (lowest {min(against_liggghts):.2f}x over the "
-                  f"{len(against_liggghts)} packs measured)."]
     two = [(r, by.get((r["pack"], "LAMMPS", "floe2d", "default", "lean"))) for r in rows if r.get("mpi_tasks", 1) == 2]
     for r2, r1 in two:
         if r1:
@@ -271,41 +274,58 @@ def engine_section(result: dict) -> list[str]:
             lines.append(f"- default cell on 2 ranks, {r2['pack']}: {r2['ns_per_floe_step']:.1f} ns of core-time per "
                          f"floe-step against {r1['ns_per_floe_step']:.1f} on one (x{ratio:.2f}: a wall-time speed-up "
                          f"of {2 / ratio:.2f} on 2 cores).")
+    if against_liggghts:
+        met = min(against_liggghts) >= 1.5
+        lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
+                  f"{'met' if met else 'not met'}** (lowest {min(against_liggghts):.3f}x over the "
+                  f"{len(against_liggghts)} packs measured)."]
     if result.get("not_measured"):
         lines += ["", "Not measured: " + ", ".join(result["not_measured"]) + " (their prepared packs from "
-                  "`bench/preparation` did not exist when this command ran)."]
-    lines += [""] + ENGINE_READING + ["", "Raw numbers: `engines.json`."]
+                  "the preparation or the paper-size benchmark did not exist when this command ran)."]
+    lines += [""] + engine_reading(rows) + ["", "Raw numbers: `engines.json`."]
     return lines
 
 
-# What the engines table says (written from the committed numbers; update with them).
-ENGINE_READING = [
-    "Reading:",
-    "",
-    "- Core-time, not wall time: on this machine, loaded to 4x its cores, an engine gets 20-50 % of a "
-    "core and its `Loop time` counts the other jobs' turns. LAMMPS prints each loop's CPU use (taken here); "
-    "LIGGGHTS prints none, so its loops' wall time is scaled by its process's CPU share (user + system time "
-    "over wall time). Repeats then agree within ~10 % (they scattered by up to 2x in wall time). The earlier "
-    "wall-time tables of this section (1.14-1.17x LIGGGHTS for the former floe2d cell) were inflated by "
-    "that scheduling: in core-time the former cell ran at 0.77-0.94x LIGGGHTS.",
-    "- The lean cell pays: the default cell costs half of the former default cell (granular, former: 1.9x "
-    "faster); floe2d against granular is 1.7x in the lean cell, the lean deck against the former 1.3x with "
-    "floe2d. The forcing cut saves 12 ns / floe-step of floe2d's 55 (next section), enforce2d 2 ns.",
-    "- LIGGGHTS gains nothing measurable from the same cut (1.01-1.03x): its equal-style addforce does not "
-    "cost it the per-step per-atom virial the LAMMPS deck paid (why was not traced in its source). So the "
-    "former comparison charged LAMMPS ~12 ns / floe-step that LIGGGHTS did not pay; the lean decks are like "
-    "for like.",
-    "- Against LIGGGHTS, same law, same pack, same steps: the default cell runs at 0.98x (536 floes) and "
-    "1.19x (1 864 floes). Per contact-step floe2d's Pair is 1.17x and 1.31x faster than LIGGGHTS's "
-    "hooke/stiffness; Modify (integration, rigid top, forcing, time series, guard) costs LAMMPS 13-16 ns / "
-    "floe-step against LIGGGHTS's 14-15, and Comm 3 ns against 1.5 (ghost velocities, `comm_modify mode "
-    "multi`). 1.5x LIGGGHTS would need ~30 ns / floe-step on the small pack: more than the deck can cut, "
-    "since Pair alone costs 24 ns there. Left: a 2d integrator (nve/sphere integrates 3d vectors), the "
-    "per-contact work of floe2d (history lookup for every listed pair, 4 per contact at skin 0.5 d_min) "
-    "and Comm.",
-    "- Not measured: 2 ranks (2 ranks on 2 busy cores time the scheduler, not the code); 1 vs 2 ranks give "
-    "the same trajectories to round-off (tests/test_pair_floe2d.py).",
-]
+def engine_reading(rows: list[dict]) -> list[str]:
+    """What the engines table says, its numbers taken from the rows."""
+    lig = ("LIGGGHTS 3.8", "gran hooke/stiffness")
+    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows
+          if r.get("mpi_tasks", 1) == 1}
+    packs = list(dict.fromkeys(r["pack"] for r in rows))
+
+    def part(r, name):
+        return r["ns_per_floe_step"] * r["percent"][name] / 100
+
+    per_pack = []
+    for pack in packs:
+        new, ref = by.get((pack, "LAMMPS", "floe2d", "matched", "lean")), by.get((pack, *lig, "matched", "lean"))
+        if new and ref:
+            per_pack.append(
+                f"{pack} ({new['atoms']} floes): {ref['ns_per_floe_step'] / new['ns_per_floe_step']:.2f}x; Pair per "
+                f"contact-step {new['ns_per_contact_step']:.1f} against {ref['ns_per_contact_step']:.1f} ns, Modify "
+                f"{part(new, 'Modify'):.1f} against {part(ref, 'Modify'):.1f}, Neigh {part(new, 'Neigh'):.1f} against "
+                f"{part(ref, 'Neigh'):.1f}, Comm {part(new, 'Comm'):.1f} against {part(ref, 'Comm'):.1f} ns / floe-step")
+    return [
+        "Reading:",
+        "",
+        "- Core-time, not wall time. LAMMPS prints each loop's CPU use (taken here). LIGGGHTS prints none: its "
+        "loops' core-time is the CPU time of its run less that of the same deck run with no steps (its start). "
+        "Until this table the benchmark took LIGGGHTS's loop wall time times its process's CPU share instead; but "
+        "the LIGGGHTS process idles for most of its start (0.3 s of a 0.4 s start, measured on the small pack), so "
+        "its share was 0.65 on the small pack and 0.86 on the 1 864-floe one on an idle machine, and its loops "
+        "were charged that fraction of their cost. The earlier ratios against LIGGGHTS (0.98x and 1.19x for the "
+        "lean cell as it was then, measured on a loaded machine, where the share also counted the other jobs' "
+        "turns) understated floerheo's speed.",
+        "- Same law, same pack, same steps, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
+        "- What the lean cell cut (former against lean, floe2d, same law) and what each piece bought: next "
+        "section. The 2d pair style against granular in the same cell: the ratio above with Pair alone in "
+        "brackets.",
+        "- Levers that did not pay: a branchless distance test of the listed partners before the contacts "
+        "(8a27f6e, reverted in dbce465) cost 7 % on the small pack (34.9 against 37.1 ns / floe-step, fastest "
+        "of 8 runs in turn); a smaller neighbour skin (next section) costs rebuilds.",
+        "- 1 against 2 ranks: the rows with 2 in the ranks column (default cell, published packs) count "
+        "core-time; on 2 ranks the trajectories equal one rank's to round-off (tests/test_pair_floe2d.py).",
+    ]
 
 
 if __name__ == "__main__":
