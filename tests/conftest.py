@@ -23,6 +23,15 @@ def run_lmp(deck: Path, cwd: Path, variables: dict | None = None, mpi_tasks: int
     return log
 
 
+def lmp_refusal(cwd: Path, deck_text: str) -> str:
+    """Run a deck that LAMMPS must refuse; return its log text (fails the test if it ran)."""
+    deck = cwd / "refused.lmp"
+    deck.write_text(deck_text)
+    proc = subprocess.run(lammps_run.command(deck, {}), cwd=cwd, capture_output=True, text=True)
+    assert proc.returncode != 0, f"lmp accepted:\n{deck_text}"
+    return (cwd / "log.lammps").read_text()
+
+
 @pytest.fixture(scope="session")
 def test_cfg() -> dict:
     return config.load(REPO / ".test" / "config.yaml")

@@ -2,16 +2,13 @@
 against fix nve/sphere disc, whose update it repeats with per-floe factors set once per
 neighbour build."""
 
-import subprocess
-
 import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
 
-from floerheo import lammps_run
 from floerheo.dumps import column, read_custom_dump
 
-from .conftest import DECKS, run_lmp
+from .conftest import DECKS, lmp_refusal, run_lmp
 
 STATE = ("x", "y", "vx", "vy", "omegaz", "fx", "fy", "tqz")
 
@@ -43,8 +40,6 @@ def test_same_trajectory_to_the_bit_as_nve_sphere_disc(tmp_path, mpi_tasks):
 
 
 def test_refused_outside_2d(tmp_path):
-    deck = tmp_path / "three_d.lmp"
-    deck.write_text("units si\natom_style sphere\ndimension 3\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
-                    "fix f all floe/nve2d\n")
-    proc = subprocess.run(lammps_run.command(deck, {}), cwd=tmp_path, capture_output=True, text=True)
-    assert proc.returncode != 0 and "fix floe/nve2d needs dimension 2" in (tmp_path / "log.lammps").read_text()
+    log = lmp_refusal(tmp_path, "units si\natom_style sphere\ndimension 3\nregion b block 0 1 0 1 0 1\n"
+                                "create_box 1 b\nfix f all floe/nve2d\n")
+    assert "fix floe/nve2d needs dimension 2" in log

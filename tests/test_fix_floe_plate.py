@@ -1,14 +1,13 @@
 """fix floe/plate (lmp_plugins/fix_floe_plate.cpp): the shear cell's top plate against fix
 rigid single with the same constraints (translation in the plane, no spin)."""
 
-import subprocess
-
 import numpy as np
 import pandas as pd
 from numpy.testing import assert_allclose
 
 from floerheo import config, dumps, lammps_run, shear
 
+from .conftest import lmp_refusal
 from .test_pair_floe2d import _raw
 
 
@@ -47,9 +46,8 @@ def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack):
                         err_msg=column)
 
 
-def test_refused_without_floes_or_arguments(tmp_path):
-    deck = tmp_path / "plate.lmp"
-    deck.write_text("units si\natom_style sphere\ndimension 2\nboundary p p p\nregion b block 0 1 0 1 -1 1\n"
-                    "create_box 1 b\ngroup none empty\nfix f none floe/plate\nrun 0\n")
-    proc = subprocess.run(lammps_run.command(deck, {}), cwd=tmp_path, capture_output=True, text=True)
-    assert proc.returncode != 0 and "fix floe/plate: group none has no floes" in (tmp_path / "log.lammps").read_text()
+def test_refused_without_floes_or_with_arguments(tmp_path):
+    box = "units si\natom_style sphere\ndimension 2\nboundary p p p\nregion b block 0 1 0 1 -1 1\ncreate_box 1 b\n"
+    assert "fix floe/plate: group none has no floes" in lmp_refusal(
+        tmp_path, box + "group none empty\nfix f none floe/plate\nrun 0\n")
+    assert "fix floe/plate takes no arguments" in lmp_refusal(tmp_path, box + "fix f all floe/plate x\n")
