@@ -10,7 +10,8 @@
    moved by dt V each step: no body frame, no image flags, no per-floe displacements to keep
    (fix rigid evaluates those for all floes of the run each half step).
 
-   For pair_style floe2d (and granular) the plate is one body: extract("body") gives 0 for a
+   For pair_style floe2d the plate is one body (pair_style granular looks for fix rigid's rigid_flag
+   only; the deck gives it fix rigid): extract("body") gives 0 for a
    floe of the plate and -1 otherwise, extract("masstotal") its mass M [kg], so that a contact
    with a plate floe has the effective mass of the whole plate, as with fix rigid.
 

@@ -8,7 +8,8 @@ engines.json here; run.py puts the table into README.md.
     .venv/bin/python bench/throughput/engines.py      (make bench-engines; LIGGGHTS rows need
                                                         the Debian package liggghts)
 
-Cost per floe-step is the engine's `Loop time` (all timed loops of the run) per floe and step;
+Cost per floe-step is the CPU time of the engine's timed loops (LAMMPS: its own per-loop CPU use;
+LIGGGHTS: its run's CPU time less that of the same deck with no steps) per floe and step;
 cost per contact-step is the Pair time per contact and step, the contacts counted in the
 frames of a floe2d run (touching pairs the pair style evaluates: intra-layer pairs of the
 frozen bottom and the rigid top are excluded from the lists). Packs: the default config's

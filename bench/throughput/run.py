@@ -190,7 +190,9 @@ def modify_reading(rows: list[dict]) -> list[str]:
         f"{c('in-situ sums by atom-style variables (former)')}): the frame's floe sums in one pass; the "
         "variables were parsed again at every frame and each evaluated the layer's height per reference.",
         f"- **Neighbour skin** below 0.5 d_min: fewer listed pairs but more rebuilds ({c('skin 0.25 d_min')} "
-        f"at 0.25 d_min, {c('skin 0.1 d_min')} at 0.1 d_min): no lever, dropped.",
+        f"at 0.25 d_min, {c('skin 0.1 d_min')} at 0.1 d_min, within this table's run-to-run spread of several "
+        "ns): no gain measured, not taken.",
+        "- floe/nve2d and floe/plate are timed together here (one switch, `lammps_fixes`).",
         "- The guard (every 2 contact times) was not varied here; its overlap compute loops over the neighbour "
         "list once per check.",
     ]
@@ -248,7 +250,7 @@ def engine_section(result: dict) -> list[str]:
          ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean, no enforce2d")),
         ("the same, both former (the comparison as it stood)",
          ("LAMMPS", "floe2d", "matched", "former"), (*lig, "matched", "former")),
-        ("default cell with its default law (tangential damping: more work per contact) against LIGGGHTS lean",
+        ("default cell with its own law (coeff_restitution, x_gamma_t 0.5) against LIGGGHTS lean (matched law)",
          ("LAMMPS", "floe2d", "default", "lean"), (*lig, "matched", "lean")),
     ]
     packs = list(dict.fromkeys(r["pack"] for r in rows))
@@ -271,9 +273,12 @@ def engine_section(result: dict) -> list[str]:
     for r2, r1 in two:
         if r1:
             ratio = r2["ns_per_floe_step"] / r1["ns_per_floe_step"]
-            lines.append(f"- default cell on 2 ranks, {r2['pack']}: {r2['ns_per_floe_step']:.1f} ns of core-time per "
-                         f"floe-step against {r1['ns_per_floe_step']:.1f} on one (x{ratio:.2f}: a wall-time speed-up "
-                         f"of {2 / ratio:.2f} on 2 cores).")
+            speed_up = r1["wall_seconds"] / (r2["wall_seconds"] / 2)    # wall_seconds: ranks x loop wall time
+            lines.append(f"- default cell on 2 ranks, {r2['pack']}: {r2['ns_per_floe_step']:.1f} ns of CPU time per "
+                         f"floe-step against {r1['ns_per_floe_step']:.1f} on one (x{ratio:.2f}); its loops' wall time "
+                         f"{speed_up:.2f}x shorter (the ranks' CPU time was {r2['cpu_share']:.2f} of their loops' wall time"
+                         "). Its ns / contact-step is the Pair section's wall time scaled by that share: "
+                         "not comparable with one rank's.")
     if against_liggghts:
         met = min(against_liggghts) >= 1.5
         lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
@@ -317,14 +322,30 @@ def engine_reading(rows: list[dict]) -> list[str]:
         "lean cell as it was then, measured on a loaded machine, where the share also counted the other jobs' "
         "turns) understated floerheo's speed.",
         "- Same law, same pack, same steps, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
+        "- The target is judged on the matched law (what LIGGGHTS computes, like for like); with the project's "
+        "own law the default cell's ratios are those of the last line of the list above. The rows are the fastest "
+        "of the repeats; in this run's console the small pack's five rounds, run in turn, gave floe2d 34.6-39.7 "
+        "and LIGGGHTS 51.7-56.6 ns / floe-step, ratios round by round 1.34-1.52 (median 1.48): the miss is not a "
+        "rounding.",
+        "- The published packs are timed from rest over a short spin-up (10 s and 4 s, for their smaller time "
+        "step): in the 31 601-floe pack under half the floes move by the window's end and the touching pairs "
+        "grow from ~1 100 to ~7 100 through it (9 049 floes: ~1 000 to ~4 500), so these rows time a pack still "
+        "loading, with few contacts per floe, where LIGGGHTS's `bin` lists (Neigh 9-19 %) weigh most; the "
+        "31 601-floe pack ran once (its LIGGGHTS lean row, 67.1, against 58.0-58.5 for its other two decks, "
+        "looks disturbed: 2.5x against those).",
+        "- The Modify table's shipped deck (next section) is the same cell as this table's default row on the "
+        "small pack, timed in another command: 37.0 against 33.5 ns / floe-step, the machine's run-to-run spread.",
         "- What the lean cell cut (former against lean, floe2d, same law) and what each piece bought: next "
         "section. The 2d pair style against granular in the same cell: the ratio above with Pair alone in "
         "brackets.",
         "- Levers that did not pay: a branchless distance test of the listed partners before the contacts "
-        "(8a27f6e, reverted in dbce465) cost 7 % on the small pack (34.9 against 37.1 ns / floe-step, fastest "
-        "of 8 runs in turn); a smaller neighbour skin (next section) costs rebuilds.",
-        "- 1 against 2 ranks: the rows with 2 in the ranks column (default cell, published packs) count "
-        "core-time; on 2 ranks the trajectories equal one rank's to round-off (tests/test_pair_floe2d.py).",
+        "(8a27f6e, reverted in dbce465) cost 6-8 % on the small pack (37.1 ns / floe-step with it against 34.9 "
+        "without, fastest of 8 runs in turn; medians 38.3 and 35.6); a smaller neighbour skin (next section) "
+        "showed no gain.",
+        "- 1 against 2 ranks: the rows with 2 in the ranks column (default cell, published packs). Tested on 2 "
+        "ranks: pair floe2d (tests/test_pair_floe2d.py, a dense pack with nve/sphere, to round-off) and "
+        "floe/nve2d (tests/test_fix_floe_nve2d.py, to the bit); floe/plate and compute floe/layer_sums are "
+        "tested on one rank only.",
     ]
 
 
