@@ -29,10 +29,11 @@ def _assert_equal_to_scale(new, ref, tolerance: float = 1e-13):
     assert_allclose(new / scale, ref / scale, rtol=0, atol=tolerance)
 
 
-@pytest.mark.parametrize("version", ["A", "B"])
-def test_one_pass_sums_equal_the_variables(tmp_path, test_cfg, prepared_pack, version):
+@pytest.mark.parametrize("version, mpi_tasks", [("A", 1), ("B", 1), ("B", 2)])
+def test_one_pass_sums_equal_the_variables(tmp_path, test_cfg, prepared_pack, version, mpi_tasks):
     """Every frame value (and every bin's 11 moments) of the plugin equals the variables' to
-    1e-13 of its scale, through 600 steps of a flowing layer (version B: with drag)."""
+    1e-13 of its scale, through 600 steps of a flowing layer (version B: with drag; on 2 ranks
+    too, each rank's sums reduced as compute reduce does)."""
     cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
     radii = pd.read_csv(prepared_pack / "floes.csv").r_m
     variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version), radii)
@@ -40,7 +41,7 @@ def test_one_pass_sums_equal_the_variables(tmp_path, test_cfg, prepared_pack, ve
                      data_in="prepared.data")
     lammps_run.run_deck(DECKS / "layer_sums_check.lmp", variables,
                         {name: tmp_path / name for name in ("layer_sums.txt", "bins.txt")}, tmp_path / "log.lammps",
-                        inputs={"prepared.data": prepared_pack / "prepared.data"})
+                        inputs={"prepared.data": prepared_pack / "prepared.data"}, mpi_tasks=mpi_tasks)
     sums = _ave_time_rows(tmp_path / "layer_sums.txt", 1 + 2 * N_SUMS)[:, 1:]
     assert sums.shape == (6, 2 * N_SUMS)
     new, ref = sums[:, :N_SUMS], sums[:, N_SUMS:]

@@ -3,6 +3,7 @@ rigid single with the same constraints (translation in the plane, no spin)."""
 
 import numpy as np
 import pandas as pd
+import pytest
 from numpy.testing import assert_allclose
 
 from floerheo import config, dumps, lammps_run, shear
@@ -11,30 +12,31 @@ from .conftest import lmp_refusal
 from .test_pair_floe2d import _raw
 
 
-def _shear(tmp_path, cfg, pack, lammps_fixes: int, version: str) -> tuple[pd.DataFrame, str]:
+def _shear(tmp_path, cfg, pack, lammps_fixes: int, version: str, mpi_tasks: int = 1) -> tuple[pd.DataFrame, str]:
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version), radii)
     variables.update(theta_start=20.0, n_theta=1, spinup_time=4.0, window_time=6.0, dump_contacts=0, dump_frames=0,
                      timeseries_per_window=40, lammps_fixes=lammps_fixes, data_in="prepared.data")
-    out = tmp_path / f"fixes{lammps_fixes}_{version}"
+    out = tmp_path / f"fixes{lammps_fixes}_{version}_{mpi_tasks}"
     out.mkdir()
     run = lammps_run.run_deck(lammps_run.INPUTS_DIR / "shear_wall.lmp", variables,
                               {"timeseries.txt": out / "timeseries.txt"}, out / "log.lammps",
-                              inputs={"prepared.data": pack / "prepared.data"})
+                              inputs={"prepared.data": pack / "prepared.data"}, mpi_tasks=mpi_tasks)
     return dumps.read_timeseries(out / "timeseries.txt"), run.log_text
 
 
-def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack):
+@pytest.mark.parametrize("mpi_tasks", [1, 2])
+def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack, mpi_tasks):
     """Version B (drag on the plate too): the plate's velocity V_top and the cell height L_x2
     follow fix rigid's to 1e-6 for the first ~4000 steps, the layer's kinetic energy and
     stress alike; the lean cell runs floe/plate and floe/nve2d, the reference rigid and
-    nve/sphere. Not to the bit: fix rigid places each floe at x_cm + its offset, the plate
+    nve/sphere; on 1 and 2 ranks (the plate's force and momentum summed over the ranks). Not to the bit: fix rigid places each floe at x_cm + its offset, the plate
     moves it by dt V, and the last-digit difference of a position (1e-16 of ~100 m) loads a
     contact of k_n = E h by ~1e-8 of its force; the two then part as any two round-offs of a
     dense flow do (a half step or a mass wrong would differ by 1e-3 and more)."""
     cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
-    lean, lean_log = _shear(tmp_path, cfg, prepared_pack, 0, "B")
-    ref, ref_log = _shear(tmp_path, cfg, prepared_pack, 1, "B")
+    lean, lean_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", mpi_tasks)
+    ref, ref_log = _shear(tmp_path, cfg, prepared_pack, 1, "B", mpi_tasks)
     fixes = {log: [line.split()[3] for line in text.splitlines() if line.startswith("fix ")]
              for log, text in (("lean", lean_log), ("ref", ref_log))}
     assert {"floe/plate", "floe/nve2d"} <= set(fixes["lean"]) and "rigid" not in fixes["lean"]

@@ -344,8 +344,9 @@ def engine_reading(rows: list[dict]) -> list[str]:
         "showed no gain.",
         "- 1 against 2 ranks: the rows with 2 in the ranks column (default cell, published packs). Tested on 2 "
         "ranks: pair floe2d (tests/test_pair_floe2d.py, a dense pack with nve/sphere, to round-off) and "
-        "floe/nve2d (tests/test_fix_floe_nve2d.py, to the bit); floe/plate and compute floe/layer_sums are "
-        "tested on one rank only.",
+        "floe/nve2d (tests/test_fix_floe_nve2d.py, to the bit), floe/plate against fix rigid "
+        "(tests/test_fix_floe_plate.py, 1e-6) and compute floe/layer_sums against the variables "
+        "(tests/test_compute_floe_layer_sums.py, 1e-13).",
     ]
 
 
