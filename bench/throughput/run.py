@@ -323,7 +323,7 @@ def engine_reading(rows: list[dict]) -> list[str]:
         "turns) understated floerheo's speed.",
         "- Same law, same pack, same steps, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
         "- The target is judged on the matched law (what LIGGGHTS computes, like for like); with the project's "
-        "own law the default cell's ratios are those of the last line of the list above. The rows are the fastest "
+        "own law the default cell's ratios are those of the line \"default cell with its own law\" above. The rows are the fastest "
         "of the repeats; in this run's console the small pack's five rounds, run in turn, gave floe2d 34.6-39.7 "
         "and LIGGGHTS 51.7-56.6 ns / floe-step, ratios round by round 1.34-1.52 (median 1.48): the miss is not a "
         "rounding.",
