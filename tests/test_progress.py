@@ -9,7 +9,10 @@ from floerheo import config, progress, shear
 
 
 def test_a_running_shear_job_reports_its_step_time_and_eta(tmp_path, test_cfg, prepared_pack, monkeypatch, caplog):
-    monkeypatch.setattr(progress, "INTERVAL_S", 0.5)
+    # An interval well below the run's ~2 s (the lean cell runs the test config's 3 theta steps in
+    # about that): several lines, each at most every interval.
+    interval = 0.1
+    monkeypatch.setattr(progress, "INTERVAL_S", interval)
     caplog.set_level(logging.INFO, logger="floerheo")
     start = time.monotonic()
     shear.run_shear(test_cfg, config.RunGroup(1.5, 10.0, 6000.0, "A"), prepared_pack / "floes.csv",
@@ -23,7 +26,7 @@ def test_a_running_shear_job_reports_its_step_time_and_eta(tmp_path, test_cfg, p
     found = [re.match(pattern, ln) for ln in lines]
     assert len(lines) >= 2 and all(found), lines
     # At a modest interval, not every step; steps and simulated time only grow.
-    assert len(lines) <= elapsed / 0.5 + 1
+    assert len(lines) <= elapsed / interval + 1
     steps = [int(m.group(3)) for m in found]
     assert steps == sorted(steps) and steps[-1] < total
     for m in found:
