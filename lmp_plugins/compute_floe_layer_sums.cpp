@@ -138,9 +138,13 @@ void ComputeFloeLayerSums::compute_vector()
   for (int i = 0; i < atom->nlocal; i++) {
     const double z = x[i][1] - y_frozen - shift;
     const double r = radius[i], m = rmass[i], vx = v[i][0], vy = v[i][1];
-    const double dux = vx - ocean_ux, duy = vy - ocean_uy;
-    const double drag_x = -PI * (r * r) * rho_water * drag_coeff * sqrt(dux * dux + duy * duy) * dux;
-    if (mask[i] & groupbit) {
+    const bool in_layer = mask[i] & groupbit, on_top = mask[i] & top_groupbit;
+    double drag_x = 0.0;
+    if (in_layer || on_top) {    // the frozen bottom has no drag to sum
+      const double dux = vx - ocean_ux, duy = vy - ocean_uy;
+      drag_x = -PI * (r * r) * rho_water * drag_coeff * sqrt(dux * dux + duy * duy) * dux;
+    }
+    if (in_layer) {
       local[0] += m;
       local[1] += m * z;
       local[2] += m * z * z;
@@ -151,7 +155,7 @@ void ComputeFloeLayerSums::compute_vector()
       const double share = (above < 0 ? 0.0 : (above > h_k ? h_k : above)) / h_k;
       local[6] += drag_x * share;
     }
-    if (mask[i] & top_groupbit) local[7] += drag_x;
+    if (on_top) local[7] += drag_x;
     const double t_hi = clipped(z_hi - z, r), t_lo = clipped(z_lo - z, r);
     local[8] += (r * r) * (asin(t_hi / r) - asin(t_lo / r)) + t_hi * sqrt((r * r) - (t_hi * t_hi)) -
         t_lo * sqrt((r * r) - (t_lo * t_lo));

@@ -25,9 +25,6 @@ FixFloePlate::FixFloePlate(LAMMPS *lmp, int narg, char **arg) :
   if (!atom->rmass_flag || !atom->omega_flag)
     error->all(FLERR, "fix floe/plate needs atom_style sphere (rmass, omega)");
   time_integrate = 1;
-  scalar_flag = 1;      // the plate's x velocity [m/s]
-  global_freq = 1;
-  extscalar = 0;
 }
 
 FixFloePlate::~FixFloePlate()
@@ -77,6 +74,11 @@ void FixFloePlate::setup(int /*vflag*/)
   velocity[0] /= mass_total;
   velocity[1] /= mass_total;
   set_velocities();
+  // The plate does not spin: its floes' spins are set to 0 here once (only the pair style adds
+  // torques to them, and this fix ignores those).
+  double **omega = atom->omega;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) omega[i][2] = 0.0;
   sum_forces();
 }
 
@@ -116,13 +118,12 @@ void FixFloePlate::sum_forces()
 
 void FixFloePlate::set_velocities()
 {
-  double **v = atom->v, **omega = atom->omega;
+  double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
     if (mask[i] & groupbit) {
       v[i][0] = velocity[0];
       v[i][1] = velocity[1];
-      omega[i][2] = 0.0;
     }
 }
 
@@ -131,7 +132,7 @@ void FixFloePlate::initial_integrate(int /*vflag*/)
   const double dtfm = dtf / mass_total;
   velocity[0] += dtfm * plate_force[0];
   velocity[1] += dtfm * plate_force[1];
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **x = atom->x, **v = atom->v;
   const int *mask = atom->mask;
   const double dx = dtv * velocity[0], dy = dtv * velocity[1];
   for (int i = 0; i < atom->nlocal; i++)
@@ -140,7 +141,6 @@ void FixFloePlate::initial_integrate(int /*vflag*/)
       x[i][1] += dy;
       v[i][0] = velocity[0];
       v[i][1] = velocity[1];
-      omega[i][2] = 0.0;
     }
 }
 
@@ -164,11 +164,6 @@ void *FixFloePlate::extract(const char *name, int &dim)
     return &mass_total;
   }
   return nullptr;
-}
-
-double FixFloePlate::compute_scalar()
-{
-  return velocity[0];
 }
 
 double FixFloePlate::memory_usage()

@@ -39,7 +39,6 @@ class FixFloePlate : public Fix {
   void final_integrate() override;
   void reset_dt() override;
   void *extract(const char *, int &) override;
-  double compute_scalar() override;
   double memory_usage() override;
 
  private:
