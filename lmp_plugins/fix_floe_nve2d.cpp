@@ -15,7 +15,8 @@ using namespace FixConst;
 static constexpr double DISC_INERTIA = 0.5;    // I = 0.5 m r^2, as nve/sphere disc
 
 FixFloeNVE2d::FixFloeNVE2d(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), half_dt_over_mass(nullptr), half_dt_over_inertia(nullptr),
+    Fix(lmp, narg, arg), dtv(0.0), dtf(0.0), floes(nullptr), nfloes(0), half_dt_over_mass(nullptr),
+    half_dt_over_inertia(nullptr),
     nmax(0)
 {
   if (narg != 3) error->all(FLERR, "fix floe/nve2d takes no arguments (fix ID group floe/nve2d)");
@@ -29,6 +30,7 @@ FixFloeNVE2d::~FixFloeNVE2d()
 {
   memory->destroy(half_dt_over_mass);
   memory->destroy(half_dt_over_inertia);
+  memory->destroy(floes);
 }
 
 int FixFloeNVE2d::setmask()
@@ -69,49 +71,54 @@ void FixFloeNVE2d::update_factors()
   if (atom->nmax > nmax) {
     memory->destroy(half_dt_over_mass);
     memory->destroy(half_dt_over_inertia);
+    memory->destroy(floes);
     nmax = atom->nmax;
     memory->create(half_dt_over_mass, nmax, "floe/nve2d:half_dt_over_mass");
     memory->create(half_dt_over_inertia, nmax, "floe/nve2d:half_dt_over_inertia");
+    memory->create(floes, nmax, "floe/nve2d:floes");
   }
+  // the group's local floes and their factors, in local order, once per neighbour build
   const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
   const double dtfrotate = dtf / DISC_INERTIA;
-  for (int i = 0; i < atom->nlocal; i++) {
-    half_dt_over_mass[i] = dtf / rmass[i];
-    half_dt_over_inertia[i] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-  }
+  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
+  nfloes = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      floes[nfloes] = i;
+      half_dt_over_mass[nfloes] = dtf / rmass[i];
+      half_dt_over_inertia[nfloes] = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+      nfloes++;
+    }
 }
 
 void FixFloeNVE2d::initial_integrate(int /*vflag*/)
 {
   double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
-  const int *mask = atom->mask;
-  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) {
-      const double dtfm = half_dt_over_mass[i];
-      v[i][0] += dtfm * f[i][0];
-      v[i][1] += dtfm * f[i][1];
-      x[i][0] += dtv * v[i][0];
-      x[i][1] += dtv * v[i][1];
-      omega[i][2] += half_dt_over_inertia[i] * torque[i][2];
-    }
+  for (int k = 0; k < nfloes; k++) {
+    const int i = floes[k];
+    const double dtfm = half_dt_over_mass[k];
+    v[i][0] += dtfm * f[i][0];
+    v[i][1] += dtfm * f[i][1];
+    x[i][0] += dtv * v[i][0];
+    x[i][1] += dtv * v[i][1];
+    omega[i][2] += half_dt_over_inertia[k] * torque[i][2];
+  }
 }
 
 void FixFloeNVE2d::final_integrate()
 {
   double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
-  const int *mask = atom->mask;
-  const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) {
-      const double dtfm = half_dt_over_mass[i];
-      v[i][0] += dtfm * f[i][0];
-      v[i][1] += dtfm * f[i][1];
-      omega[i][2] += half_dt_over_inertia[i] * torque[i][2];
-    }
+  for (int k = 0; k < nfloes; k++) {
+    const int i = floes[k];
+    const double dtfm = half_dt_over_mass[k];
+    v[i][0] += dtfm * f[i][0];
+    v[i][1] += dtfm * f[i][1];
+    omega[i][2] += half_dt_over_inertia[k] * torque[i][2];
+  }
 }
 
 double FixFloeNVE2d::memory_usage()
 {
-  return 2.0 * nmax * sizeof(double);
+  return 2.0 * nmax * sizeof(double) + (double) nmax * sizeof(int);
 }

@@ -35,7 +35,9 @@ class FixFloeNVE2d : public Fix {
 
  private:
   double dtv, dtf;        // dt and dt / 2 [s] (force->ftm2v is 1 in SI units)
-  double *half_dt_over_mass;       // dt / (2 m) per local floe [s kg^-1]
+  int *floes;                      // local indices of the group's floes, per neighbour build
+  int nfloes;
+  double *half_dt_over_mass;       // dt / (2 m) of floes[k] [s kg^-1]
   double *half_dt_over_inertia;    // dt / (2 I), I = m r^2 / 2 [s kg^-1 m^-2]
   int nmax;
   void update_factors();

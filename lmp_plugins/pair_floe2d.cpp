@@ -304,7 +304,9 @@ inline double PairFloe2d::effective_mass(int i, int j) const
 
 /* ---------------------------------------------------------------------- */
 
-PairFloe2d::ContactForce PairFloe2d::contact(int i, int j, const Law &c, double dx, double dy, double rsq,
+// inline: compute() calls it for every touching pair; a plugin is built with -fPIC, where an
+// out-of-line member is called through the PLT and its result returned through memory
+inline PairFloe2d::ContactForce PairFloe2d::contact(int i, int j, const Law &c, double dx, double dy, double rsq,
                                              double radsum, double *history, bool update_history) const
 {
   ContactForce out;

@@ -12,12 +12,14 @@ from .conftest import lmp_refusal
 from .test_pair_floe2d import _raw
 
 
-def _shear(tmp_path, cfg, pack, lammps_fixes: int, version: str, mpi_tasks: int = 1) -> tuple[pd.DataFrame, str]:
+def _shear(tmp_path, cfg, pack, lammps_fixes: int, version: str, mpi_tasks: int = 1,
+           plate_addforce: int = 0, n_theta: int = 1) -> tuple[pd.DataFrame, str]:
     radii = pd.read_csv(pack / "floes.csv").r_m
     variables = shear.shear_variables(cfg, config.RunGroup(1.5, 10.0, 6000.0, version), radii)
-    variables.update(theta_start=20.0, n_theta=1, spinup_time=4.0, window_time=6.0, dump_contacts=0, dump_frames=0,
-                     timeseries_per_window=40, lammps_fixes=lammps_fixes, data_in="prepared.data")
-    out = tmp_path / f"fixes{lammps_fixes}_{version}_{mpi_tasks}"
+    variables.update(theta_start=20.0, n_theta=n_theta, spinup_time=4.0, window_time=6.0, dump_contacts=0, dump_frames=0,
+                     timeseries_per_window=40, lammps_fixes=lammps_fixes, plate_addforce=plate_addforce,
+                     data_in="prepared.data")
+    out = tmp_path / f"fixes{lammps_fixes}_{version}_{mpi_tasks}_addforce{plate_addforce}"
     out.mkdir()
     run = lammps_run.run_deck(lammps_run.INPUTS_DIR / "shear_wall.lmp", variables,
                               {"timeseries.txt": out / "timeseries.txt"}, out / "log.lammps",
@@ -48,8 +50,30 @@ def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack, mpi_
                         err_msg=column)
 
 
+def test_plate_force_is_fix_addforce_to_the_bit(tmp_path, test_cfg, prepared_pack):
+    """The top force added by floe/plate itself (force FX FY, set per theta step by fix_modify)
+    against fix addforce with the same numbers on the top floes (-var plate_addforce 1), version B
+    (the drag adds to the plate floes' forces too): the same additions in the same order, so the
+    time series are equal to the bit over two theta steps (a force left at the first step's
+    value, or added twice, shows from the second step on)."""
+    cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
+    own, own_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", n_theta=2)
+    by_addforce, addforce_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", plate_addforce=1, n_theta=2)
+    assert "fix_modify top_body force" in own_log and "addforce" not in " ".join(
+        line for line in own_log.splitlines() if line.startswith("fix "))
+    assert "fix drive top addforce" in addforce_log
+    assert len(own) >= 80 and own.theta_index.nunique() == 2 and np.abs(own.v_top_m_s).max() > 1e-2
+    for column in ("v_top_m_s", "v_top_y_m_s", "L_x2_m", "ke_middle_J", "S_xy_Nm"):
+        np.testing.assert_array_equal(own[column], by_addforce[column], err_msg=column)
+
+
 def test_refused_without_floes_or_with_arguments(tmp_path):
     box = "units si\natom_style sphere\ndimension 2\nboundary p p p\nregion b block 0 1 0 1 -1 1\ncreate_box 1 b\n"
     assert "fix floe/plate: group none has no floes" in lmp_refusal(
         tmp_path, box + "group none empty\nfix f none floe/plate\nrun 0\n")
-    assert "fix floe/plate takes no arguments" in lmp_refusal(tmp_path, box + "fix f all floe/plate x\n")
+    usage = "fix floe/plate: expected fix ID group floe/plate [force FX FY]"
+    assert usage in lmp_refusal(tmp_path, box + "fix f all floe/plate x\n")
+    assert usage in lmp_refusal(tmp_path, box + "fix f all floe/plate force 1.0\n")
+    assert "fix floe/plate: expected force FX FY" in lmp_refusal(tmp_path, box + "fix f all floe/plate push 1 2\n")
+    assert "fix floe/plate: expected force FX FY" in lmp_refusal(
+        tmp_path, box + "fix f all floe/plate\nfix_modify f force 1.0\n")
