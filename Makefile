@@ -8,6 +8,8 @@ STAMP  := $(VENV)/.floerheo-installed
 PLUGIN := floerheo/lammps_plugins/floerheoplugin.so
 PLUGIN_SOURCES := $(wildcard lmp_plugins/*.cpp lmp_plugins/*.h) lmp_plugins/CMakeLists.txt
 CORES  ?= 2
+# the plugin revision bench/throughput/builds_ab.py times the working tree's build against
+BUILDS_BASE ?= 8239ab8
 
 .PHONY: all setup plugins demo test fuzz-config sweep-dry-run lint clean bench bench-accuracy bench-stability bench-skip bench-throughput bench-engines bench-shear-modes bench-preparation bench-paper-scale bench-plan crosscheck
 
@@ -100,6 +102,7 @@ bench-engines: setup
 	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)
 	$(BIN)/python bench/throughput/engines.py
 	$(BIN)/python bench/throughput/modify_costs.py
+	$(BIN)/python bench/throughput/builds_ab.py --base $(BUILDS_BASE)
 
 bench-shear-modes: setup
 	$(BIN)/python bench/shear_modes/run.py

@@ -36,6 +36,8 @@ VARIANTS = [
     ("deck as shipped", "", []),
     ("forcing by variables (former)", "fix addforce takes the top force as equal-style variables, evaluated every "
      "step (stress/atom then tallied every step), instead of numbers set per theta step", engines.FORMER_FORCING),
+    ("top force by fix addforce (former)", "fix addforce adds the top force to the top floes (-var plate_addforce "
+     "1), as numbers, instead of floe/plate itself", []),
     ("enforce2d kept (former)", "fix enforce2d as with granular (it re-zeroes z forces and in-plane torques, "
      "zero with this pair style)", engines.FORMER_ENFORCE2D),
     ("LAMMPS integrator and rigid body (former)", "fix nve/sphere disc and fix rigid single (-var lammps_fixes 1) "
@@ -60,7 +62,9 @@ def main():
     variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
                  "dump_contacts": 0, "dump_frames": 0, "timeseries_per_window": 10, "data_in": "prepared.data"}
     d_min = 2 * radii.min()
-    overrides = {"LAMMPS integrator and rigid body (former)": {"lammps_fixes": 1},
+    overrides = {"forcing by variables (former)": {"plate_addforce": 1},  # the variables are fix drive's
+                 "top force by fix addforce (former)": {"plate_addforce": 1},
+                 "LAMMPS integrator and rigid body (former)": {"lammps_fixes": 1},
                  "in-situ sums by atom-style variables (former)": {"inputs": str(engines.former_inputs(work))}}
     cases = [(name, what, edits, overrides.get(name, {})) for name, what, edits in VARIANTS]
     cases += [(f"skin {k:g} d_min", f"neighbour skin {k:g} d_min instead of {cfg['numerics']['skin_d_min']:g}",

@@ -16,6 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 HERE = Path(__file__).resolve().parent
@@ -142,7 +143,34 @@ def write_report(result):
         lines += engine_section(json.loads((HERE / "engines.json").read_text()))
     if (HERE / "modify_costs.json").exists():
         lines += modify_section(json.loads((HERE / "modify_costs.json").read_text()))
+    if (HERE / "builds_ab.json").exists():
+        lines += builds_section(json.loads((HERE / "builds_ab.json").read_text()))
     write_markdown(HERE, lines)
+
+
+def builds_section(result: dict) -> list[str]:
+    """The table of bench/throughput/builds_ab.py: the plugin's code against an earlier revision."""
+    ns = result["ns_per_floe_step"]
+    (base_name, base), (new_name, new) = ns.items()
+    lines = ["", "## What the plugin's code changes bought", "",
+             f"Made by `.venv/bin/python bench/throughput/builds_ab.py --base {result['base']}` on "
+             f"{result['machine']}: {result['pack']}, the shipped deck with `-var plate_addforce 1`, the plugin "
+             f"built from lmp_plugins/ at {result['base']} and from the working tree, run in turn "
+             f"{result['repeats']} times. 5-min load average {result['load_average_5min']:.1f} on "
+             f"{result.get('cores', '?')} cores.", "",
+             "| plugin build | fastest ns / floe-step | median | all runs |", "| --- | --- | --- | --- |"]
+    for name, values in ns.items():
+        lines.append(f"| {name} | {min(values):.1f} | {np.median(values):.1f} | "
+                     + " ".join(f"{v:.1f}" for v in values) + " |")
+    lines += ["", f"The working tree's build is {result['ratio_of_fastest']:.2f}x faster (fastest runs; the median "
+              f"of the round-by-round ratios: {result['median_of_round_ratios']:.2f}x). Between the two: pair "
+              "floe2d's contact function inlined into its loop (a plugin is compiled position-independent, "
+              "where an out-of-line member is called through the PLT and returns its force through memory); "
+              "floe/nve2d and floe/plate loop over a list of their floes made once per neighbour build, not "
+              "over every floe with a group test. The trajectories are unchanged (the tests compare them to "
+              "the bit with nve/sphere, and to round-off with granular).", "",
+              "Raw numbers: `builds_ab.json`."]
+    return lines
 
 
 def modify_section(result: dict) -> list[str]:
@@ -179,6 +207,10 @@ def modify_reading(rows: list[dict]) -> list[str]:
         "series then had the per-atom virial tallied on every step, not only on sample steps. The force is "
         "constant within a theta step, so the deck passes it as numbers (`%.17g`, the double itself) and sets "
         "them again at each theta step.",
+        f"- **The top force in floe/plate** (shipped; fix addforce with the same numbers instead: "
+        f"{c('top force by fix addforce (former)')}): floe/plate adds the force to its own floes, listed once "
+        "per neighbour build; fix addforce visits every floe of the run each step and unwraps each top floe's "
+        "position for its energy. The same trajectory to the bit (the same additions in the same order).",
         f"- **enforce2d dropped with floe2d** (shipped; kept: {c('enforce2d kept (former)')}): it only "
         "re-zeroed what is zero. `tests/test_pair_floe2d.py::test_shear_cell_stays_in_plane_without_enforce2d` "
         "checks z, v_z, f_z, omega_x, omega_y and the in-plane torques stay exactly 0; granular keeps the fix.",
