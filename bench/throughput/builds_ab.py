@@ -102,7 +102,12 @@ def main():
     variables = {**shear.shear_variables(cfg, group, radii), "theta_start": engines.THETA, "n_theta": 1,
                  "dump_contacts": 0, "dump_frames": 0, "timeseries_per_window": 10, "plate_addforce": 1,
                  "inputs": "inputs", "data_in": "prepared.data"}
-    builds = {f"base ({args.base})": build(args.base), "working tree": build(None)}
+    head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], check=True, capture_output=True,
+                          text=True).stdout.strip()
+    edited = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "lmp_plugins"], check=True,
+                            capture_output=True, text=True).stdout.strip()
+    builds = {f"base ({args.base})": build(args.base),
+              f"working tree ({head}{', lmp_plugins/ edited' if edited else ''})": build(None)}
     ns: dict[str, list[float]] = {name: [] for name in builds}
     for _ in range(args.repeats):
         for name, folder in builds.items():

@@ -75,12 +75,12 @@ PREPARED_SETS = [HERE.parent / "preparation" / "work" / "frictionless_then_frict
 # A shorter spin-up + window than the default config's 100 s + 300 s; the published sets have
 # floes 3x smaller (a 3x shorter time step), so fewer seconds give as many steps.
 PACKS = [
-    Pack("default box 400^2 m^2", area_m2=400.0**2, repeats=5),
-    Pack("box 800^2 m^2", area_m2=800.0**2, repeats=5),
+    Pack("default box 400^2 m^2", area_m2=400.0**2, repeats=12),
+    Pack("box 800^2 m^2", area_m2=800.0**2, repeats=12),
     Pack("published alpha 1.4, beta 20 m", source=Path("alpha~1.4") / "beta~20", alpha=1.4,
          spinup_s=10.0, window_s=40.0, repeats=2),
     Pack("published alpha 2.0, beta 20 m", source=Path("alpha~2") / "beta~20", alpha=2.0,
-         spinup_s=4.0, window_s=16.0, repeats=1),
+         spinup_s=4.0, window_s=16.0, repeats=2),
 ]
 # The former cell, as inputs/shear_wall.lmp and the LIGGGHTS deck ran before the lean cell:
 # (text of the shipped deck, what the former deck had there); each text occurs once.
@@ -326,12 +326,14 @@ def pack_dir(label: str) -> Path:
 
 
 def _keep(best: dict, row: dict) -> None:
+    """Keep the fastest repeat of each variant, with every repeat's ns / floe-step in turn
+    (``rounds``: the k-th entries of two variants of a pack ran in the same round)."""
     key = (row["engine"], row["pair"], row["law"], row["cell"], row["mpi_tasks"])
-    row["repeats"] = best.get(key, {}).get("repeats", 0) + 1
+    rounds = best.get(key, {}).get("rounds", []) + [row["ns_per_floe_step"]]
+    row["repeats"] = len(rounds)
     if key not in best or row["seconds"] < best[key]["seconds"]:
         best[key] = row
-    else:
-        best[key]["repeats"] = row["repeats"]
+    best[key]["repeats"], best[key]["rounds"] = len(rounds), rounds
     print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['mpi_tasks']} rank(s)",
           f"{row['ns_per_floe_step']:.1f} ns/floe-step",
           f"(CPU share {row['cpu_share']:.2f})", flush=True)

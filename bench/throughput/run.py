@@ -142,7 +142,8 @@ def write_report(result):
     if (HERE / "engines.json").exists():
         lines += engine_section(json.loads((HERE / "engines.json").read_text()))
     if (HERE / "modify_costs.json").exists():
-        lines += modify_section(json.loads((HERE / "modify_costs.json").read_text()))
+        engines = json.loads((HERE / "engines.json").read_text()) if (HERE / "engines.json").exists() else None
+        lines += modify_section(json.loads((HERE / "modify_costs.json").read_text()), engines)
     if (HERE / "builds_ab.json").exists():
         lines += builds_section(json.loads((HERE / "builds_ab.json").read_text()))
     write_markdown(HERE, lines)
@@ -155,7 +156,7 @@ def builds_section(result: dict) -> list[str]:
     lines = ["", "## What the plugin's code changes bought", "",
              f"Made by `.venv/bin/python bench/throughput/builds_ab.py --base {result['base']}` on "
              f"{result['machine']}: {result['pack']}, the shipped deck with `-var plate_addforce 1`, the plugin "
-             f"built from lmp_plugins/ at {result['base']} and from the working tree, run in turn "
+             f"built from lmp_plugins/ at {result['base']} and from the working tree (`make plugins`), run in turn "
              f"{result['repeats']} times. 5-min load average {result['load_average_5min']:.1f} on "
              f"{result.get('cores', '?')} cores.", "",
              "| plugin build | fastest ns / floe-step | median | all runs |", "| --- | --- | --- | --- |"]
@@ -173,7 +174,7 @@ def builds_section(result: dict) -> list[str]:
     return lines
 
 
-def modify_section(result: dict) -> list[str]:
+def modify_section(result: dict, engines: dict | None = None) -> list[str]:
     """The table of bench/throughput/modify_costs.py: what each per-step piece of the deck costs."""
     rows = result["rows"]
     base = rows[0]
@@ -188,7 +189,12 @@ def modify_section(result: dict) -> list[str]:
         lines.append(f"| {r['variant']} | {r['change'] or '-'} | {r['ns_per_floe_step']:.1f} | "
                      f"{r['modify_ns_per_floe_step']:.1f} | {r['percent']['Modify']:.1f} | "
                      f"{r['ns_per_floe_step'] - base['ns_per_floe_step']:+.1f} |")
-    lines += ["", "Reading:", ""] + modify_reading(rows) + ["", "Raw numbers: `modify_costs.json`."]
+    same = [r for r in (engines or {}).get("rows", []) if r["pack"] == result["pack"] and r["pair"] == "floe2d"
+            and r["law"] == base["law"] and r["cell"] == "lean" and r.get("mpi_tasks", 1) == 1]
+    spread = ([f"- The shipped deck is the engines table's default row on {result['pack']}, timed in another "
+               f"command: {base['ns_per_floe_step']:.1f} here against {same[0]['ns_per_floe_step']:.1f} ns / floe-step "
+               "there, the machine's run-to-run spread."] if same else [])
+    lines += ["", "Reading:", ""] + modify_reading(rows) + spread + ["", "Raw numbers: `modify_costs.json`."]
     return lines
 
 
@@ -333,9 +339,15 @@ def engine_reading(rows: list[dict]) -> list[str]:
     def part(r, name):
         return r["ns_per_floe_step"] * r["percent"][name] / 100
 
-    per_pack = []
+    per_pack, per_round = [], []
     for pack in packs:
         new, ref = by.get((pack, "LAMMPS", "floe2d", "matched", "lean")), by.get((pack, *lig, "matched", "lean"))
+        if new and ref and new.get("rounds") and len(new["rounds"]) == len(ref.get("rounds", [])):
+            ratios = np.array(ref["rounds"]) / np.array(new["rounds"])
+            per_round.append(
+                f"{pack}, {len(ratios)} rounds: floe2d {min(new['rounds']):.1f}-{max(new['rounds']):.1f}, LIGGGHTS "
+                f"{min(ref['rounds']):.1f}-{max(ref['rounds']):.1f} ns / floe-step, ratios {ratios.min():.2f}-"
+                f"{ratios.max():.2f} (median {np.median(ratios):.2f})")
         if new and ref:
             per_pack.append(
                 f"{pack} ({new['atoms']} floes): {ref['ns_per_floe_step'] / new['ns_per_floe_step']:.2f}x; Pair per "
@@ -355,18 +367,14 @@ def engine_reading(rows: list[dict]) -> list[str]:
         "turns) understated floerheo's speed.",
         "- Same law, same pack, same steps, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
         "- The target is judged on the matched law (what LIGGGHTS computes, like for like); with the project's "
-        "own law the default cell's ratios are those of the line \"default cell with its own law\" above. The rows are the fastest "
-        "of the repeats; in this run's console the small pack's five rounds, run in turn, gave floe2d 34.6-39.7 "
-        "and LIGGGHTS 51.7-56.6 ns / floe-step, ratios round by round 1.34-1.52 (median 1.48): the miss is not a "
-        "rounding.",
+        "own law the default cell's ratios are those of the line \"default cell with its own law\" above. The rows "
+        "are the fastest of each variant's repeats (this machine is shared: a slow run is a disturbed run, never a "
+        "fast one)." + (" Round by round (the two run in turn, a few seconds apart): " + "; ".join(per_round) + "."
+                        if per_round else ""),
         "- The published packs are timed from rest over a short spin-up (10 s and 4 s, for their smaller time "
         "step): in the 31 601-floe pack under half the floes move by the window's end and the touching pairs "
         "grow from ~1 100 to ~7 100 through it (9 049 floes: ~1 000 to ~4 500), so these rows time a pack still "
-        "loading, with few contacts per floe, where LIGGGHTS's `bin` lists (Neigh 9-19 %) weigh most; the "
-        "31 601-floe pack ran once (its LIGGGHTS lean row, 67.1, against 58.0-58.5 for its other two decks, "
-        "looks disturbed: 2.5x against those).",
-        "- The Modify table's shipped deck (next section) is the same cell as this table's default row on the "
-        "small pack, timed in another command: 37.0 against 33.5 ns / floe-step, the machine's run-to-run spread.",
+        "loading, with few contacts per floe, where LIGGGHTS's `bin` lists (Neigh 9-19 %) weigh most.",
         "- What the lean cell cut (former against lean, floe2d, same law) and what each piece bought: next "
         "section. The 2d pair style against granular in the same cell: the ratio above with Pair alone in "
         "brackets.",
