@@ -102,7 +102,7 @@ bench-engines: setup
 	command -v liggghts >/dev/null || (apt-get update -qq && apt-get install -y -qq liggghts)
 	$(BIN)/python bench/throughput/engines.py
 	$(BIN)/python bench/throughput/modify_costs.py
-	$(BIN)/python bench/throughput/builds_ab.py --base $(BUILDS_BASE)
+	$(BIN)/python bench/throughput/builds_ab.py --base $(BUILDS_BASE) --repeats 20
 
 bench-shear-modes: setup
 	$(BIN)/python bench/shear_modes/run.py

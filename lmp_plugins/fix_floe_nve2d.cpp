@@ -6,8 +6,10 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "update.h"
+#include "utils.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -23,6 +25,9 @@ FixFloeNVE2d::FixFloeNVE2d(LAMMPS *lmp, int narg, char **arg) :
   if (domain->dimension != 2) error->all(FLERR, "fix floe/nve2d needs dimension 2");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "fix floe/nve2d needs atom_style sphere (radius, rmass, omega, torque)");
+  // the floe lists are made per neighbour build: a group whose members change between builds
+  // (group dynamic) would leave them stale
+  if (group->dynamic[igroup]) error->all(FLERR, "fix floe/nve2d needs a static group, not a dynamic one");
   time_integrate = 1;
 }
 
@@ -40,6 +45,8 @@ int FixFloeNVE2d::setmask()
 
 void FixFloeNVE2d::init()
 {
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix floe/nve2d supports run_style verlet only");
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
   const double *radius = atom->radius;

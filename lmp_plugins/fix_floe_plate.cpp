@@ -28,6 +28,9 @@ FixFloePlate::FixFloePlate(LAMMPS *lmp, int narg, char **arg) :
   if (domain->dimension != 2) error->all(FLERR, "fix floe/plate needs dimension 2");
   if (!atom->rmass_flag || !atom->omega_flag)
     error->all(FLERR, "fix floe/plate needs atom_style sphere (rmass, omega)");
+  // the floe lists are made per neighbour build: a group whose members change between builds
+  // (group dynamic) would leave them stale
+  if (group->dynamic[igroup]) error->all(FLERR, "fix floe/plate needs a static group, not a dynamic one");
   time_integrate = 1;
 }
 
@@ -44,6 +47,8 @@ int FixFloePlate::setmask()
 
 void FixFloePlate::init()
 {
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix floe/plate supports run_style verlet only");
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
   const double *rmass = atom->rmass;

@@ -43,3 +43,14 @@ def test_refused_outside_2d(tmp_path):
     log = lmp_refusal(tmp_path, "units si\natom_style sphere\ndimension 3\nregion b block 0 1 0 1 0 1\n"
                                 "create_box 1 b\nfix f all floe/nve2d\n")
     assert "fix floe/nve2d needs dimension 2" in log
+
+
+def test_refused_with_a_dynamic_group_or_respa(tmp_path):
+    """Its floe list is made once per neighbour build: a dynamic group would go stale between
+    builds, and r-RESPA's inner levels would bypass the integrator's half steps."""
+    box = ("units si\natom_style sphere\ndimension 2\nboundary p p p\nregion b block 0 1 0 1 -1 1\n"
+           "create_box 1 b\n")
+    assert "fix floe/nve2d needs a static group" in lmp_refusal(
+        tmp_path, box + "group d dynamic all region b\nfix f d floe/nve2d\n")
+    assert "fix floe/nve2d supports run_style verlet only" in lmp_refusal(
+        tmp_path, box + "create_atoms 1 single 0.5 0.5 0.0\nrun_style respa 2 2\nfix f all floe/nve2d\nrun 0\n")

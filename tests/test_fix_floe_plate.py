@@ -50,15 +50,17 @@ def test_plate_moves_as_fix_rigid_single(tmp_path, test_cfg, prepared_pack, mpi_
                         err_msg=column)
 
 
-def test_plate_force_is_fix_addforce_to_the_bit(tmp_path, test_cfg, prepared_pack):
+@pytest.mark.parametrize("mpi_tasks", [1, 2])
+def test_plate_force_is_fix_addforce_to_the_bit(tmp_path, test_cfg, prepared_pack, mpi_tasks):
     """The top force added by floe/plate itself (force FX FY, set per theta step by fix_modify)
     against fix addforce with the same numbers on the top floes (-var plate_addforce 1), version B
     (the drag adds to the plate floes' forces too): the same additions in the same order, so the
     time series are equal to the bit over two theta steps (a force left at the first step's
-    value, or added twice, shows from the second step on)."""
+    value shows from the second step on, one added twice from the first sample), on 1 and 2
+    ranks (the plate's floes on both)."""
     cfg = config.validate({**_raw(test_cfg), "numerics": {**_raw(test_cfg)["numerics"], "contact_pair": "floe2d"}})
-    own, own_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", n_theta=2)
-    by_addforce, addforce_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", plate_addforce=1, n_theta=2)
+    own, own_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", mpi_tasks, n_theta=2)
+    by_addforce, addforce_log = _shear(tmp_path, cfg, prepared_pack, 0, "B", mpi_tasks, plate_addforce=1, n_theta=2)
     assert "fix_modify top_body force" in own_log and "addforce" not in " ".join(
         line for line in own_log.splitlines() if line.startswith("fix "))
     assert "fix drive top addforce" in addforce_log
@@ -77,3 +79,8 @@ def test_refused_without_floes_or_with_arguments(tmp_path):
     assert "fix floe/plate: expected force FX FY" in lmp_refusal(tmp_path, box + "fix f all floe/plate push 1 2\n")
     assert "fix floe/plate: expected force FX FY" in lmp_refusal(
         tmp_path, box + "fix f all floe/plate\nfix_modify f force 1.0\n")
+    # its floe list is made per neighbour build: a dynamic group, or r-RESPA's inner levels, would bypass it
+    assert "fix floe/plate needs a static group" in lmp_refusal(
+        tmp_path, box + "group d dynamic all region b\nfix f d floe/plate\n")
+    assert "fix floe/plate supports run_style verlet only" in lmp_refusal(
+        tmp_path, box + "create_atoms 1 single 0.5 0.5 0.0\nrun_style respa 2 2\nfix f all floe/plate\nrun 0\n")

@@ -69,8 +69,9 @@ def build(revision: str | None) -> Path:
     return folder / "lib"
 
 
-def timed(plugin_dir: Path, variables: dict, pack: Path) -> tuple[float, str]:
-    """CPU seconds of the timed loops of one run with the plugins of ``plugin_dir``, and its log."""
+def timed(plugin_dir: Path, variables: dict, pack: Path) -> tuple[float, str, str]:
+    """CPU seconds of the timed loops of one run with the plugins of ``plugin_dir``, its log and its
+    time series (text)."""
     import lammps.executable  # sets LD_LIBRARY_PATH for the wheel's MPICH
 
     cmd = command(INPUTS_DIR / "shear_wall.lmp", variables)
@@ -81,9 +82,10 @@ def timed(plugin_dir: Path, variables: dict, pack: Path) -> tuple[float, str]:
         os.symlink(pack / "prepared.data", Path(scratch) / "prepared.data")
         subprocess.run(cmd, cwd=scratch, env=env, check=True, capture_output=True)
         log = (Path(scratch) / "log.lammps").read_text()
+        series = (Path(scratch) / "timeseries.txt").read_text()
     if f"Loaded 1 plugins from {plugin_dir}" not in log:
         raise SystemExit(f"the run did not load the plugin of {plugin_dir}")
-    return sum(cpu for cpu, n in loop_cpu_seconds(log) if n > 0), log
+    return sum(cpu for cpu, n in loop_cpu_seconds(log) if n > 0), log, series
 
 
 def main():
@@ -109,9 +111,11 @@ def main():
     builds = {f"base ({args.base})": build(args.base),
               f"working tree ({head}{', lmp_plugins/ edited' if edited else ''})": build(None)}
     ns: dict[str, list[float]] = {name: [] for name in builds}
+    series: dict[str, set[str]] = {name: set() for name in builds}
     for _ in range(args.repeats):
         for name, folder in builds.items():
-            seconds, log = timed(folder, variables, pack)
+            seconds, log, text = timed(folder, variables, pack)
+            series[name].add(text)
             loops = [lt for lt in loop_times(log) if lt[1] > 0]
             ns[name].append(1e9 * seconds / (sum(lt[1] for lt in loops) * loops[-1][2]))
             print(name, f"{ns[name][-1]:.1f} ns/floe-step", flush=True)
@@ -119,6 +123,8 @@ def main():
     result = {"machine": f"{platform.machine()}, {platform.node()}", "pack": small.label, "base": args.base,
               "ns_per_floe_step": ns, "repeats": args.repeats, "load_average_5min": os.getloadavg()[1],
               "cores": os.cpu_count(),
+              # the same trajectory: every run of both builds wrote the same time series, to the bit
+              "time_series_identical": len(set.union(*series.values())) == 1,
               "ratio_of_fastest": float(base.min() / new.min()),
               "median_of_round_ratios": float(np.median(base / new))}
     (HERE / "builds_ab.json").write_text(json.dumps(result, indent=2))

@@ -288,7 +288,8 @@ def run_pack(pack: Pack, folder: Path, with_liggghts: bool) -> list[dict]:
                                                                   work / "no_enforce2d" / "shear_wall.liggghts")}
     # the contacts: frames of one floe2d run
     out = work / "contacts"
-    run = timed_shear(base, folder, out, group, extra={**lean, "dump_frames": 1, "frames_per_window": 4},
+    # (the timed runs' frame interval, so that LIGGGHTS, which takes this run's cell, runs their steps)
+    run = timed_shear(base, folder, out, group, extra={**lean, "dump_frames": 1},
                       publish=LEAN_OUTPUTS + ["frames_0.dump"])
     cell = run["cell"]
     contacts = _contacts(out / "frames_0.dump", cell["L_x1_m"])

@@ -154,7 +154,8 @@ def builds_section(result: dict) -> list[str]:
     ns = result["ns_per_floe_step"]
     (base_name, base), (new_name, new) = ns.items()
     lines = ["", "## What the plugin's code changes bought", "",
-             f"Made by `.venv/bin/python bench/throughput/builds_ab.py --base {result['base']}` on "
+             f"Made by `.venv/bin/python bench/throughput/builds_ab.py --base {result['base']} --repeats "
+             f"{result['repeats']}` on "
              f"{result['machine']}: {result['pack']}, the shipped deck with `-var plate_addforce 1`, the plugin "
              f"built from lmp_plugins/ at {result['base']} and from the working tree (`make plugins`), run in turn "
              f"{result['repeats']} times. 5-min load average {result['load_average_5min']:.1f} on "
@@ -168,8 +169,12 @@ def builds_section(result: dict) -> list[str]:
               "floe2d's contact function inlined into its loop (a plugin is compiled position-independent, "
               "where an out-of-line member is called through the PLT and returns its force through memory); "
               "floe/nve2d and floe/plate loop over a list of their floes made once per neighbour build, not "
-              "over every floe with a group test. The trajectories are unchanged (the tests compare them to "
-              "the bit with nve/sphere, and to round-off with granular).", "",
+              "over every floe with a group test. "
+              + {True: "The trajectories are unchanged: every run of both builds wrote the same time series, to "
+                       "the bit.",
+                 False: "**The two builds' time series differ.**",
+                 None: "(Whether the trajectories are the same was not recorded by this run.)"}[
+                  result.get("time_series_identical")], "",
               "Raw numbers: `builds_ab.json`."]
     return lines
 
@@ -214,9 +219,11 @@ def modify_reading(rows: list[dict]) -> list[str]:
         "constant within a theta step, so the deck passes it as numbers (`%.17g`, the double itself) and sets "
         "them again at each theta step.",
         f"- **The top force in floe/plate** (shipped; fix addforce with the same numbers instead: "
-        f"{c('top force by fix addforce (former)')}): floe/plate adds the force to its own floes, listed once "
-        "per neighbour build; fix addforce visits every floe of the run each step and unwraps each top floe's "
-        "position for its energy. The same trajectory to the bit (the same additions in the same order).",
+        f"{c('top force by fix addforce (former)')}, as small as the skin rows below: not resolved by this "
+        "table): floe/plate adds the force to its own floes, listed once per neighbour build; fix addforce "
+        "visits every floe of the run each step and unwraps each top floe's position for its energy. Kept for "
+        "doing less work with the same trajectory to the bit (the same additions in the same order, "
+        "tests/test_fix_floe_plate.py).",
         f"- **enforce2d dropped with floe2d** (shipped; kept: {c('enforce2d kept (former)')}): it only "
         "re-zeroed what is zero. `tests/test_pair_floe2d.py::test_shear_cell_stays_in_plane_without_enforce2d` "
         "checks z, v_z, f_z, omega_x, omega_y and the in-plane torques stay exactly 0; granular keeps the fix.",
@@ -240,11 +247,16 @@ def engine_section(result: dict) -> list[str]:
     """The table of bench/throughput/engines.py: pair styles, cells and LIGGGHTS on the same packs."""
     rows = result["rows"]
     cells = result["cells"]
+    spread = max((max(g) - min(g)) / max(g) for g in
+                 [[r["steps"] for r in rows if r["pack"] == pack] for pack in dict.fromkeys(r["pack"] for r in rows)])
+    steps = ("the same steps" if spread == 0 else
+             f"steps equal to within {100 * spread:.2f} % (the steps column: the window rounded to whole frame "
+             "intervals differently)")
     lines = [
         "", "## Contact pair styles and LIGGGHTS on the same cell", "",
         "Made by `make bench-engines` (`bench/throughput/engines.py`; LIGGGHTS 3.8 from the Debian package, "
         f"installed as `make crosscheck` does), on {result['machine']}, all rows in one command. Same prepared "
-        f"pack, law, time step and steps for every row of a pack (theta = {result['theta_deg']:g} deg, version A, "
+        f"pack, law and time step, and {steps}, for every row of a pack (theta = {result['theta_deg']:g} deg, version A, "
         "spin-up + window from rest, 10 time-series samples, no frames); every variant run several times in turn "
         "and the fastest kept (the machine is shared). Cells: "
         + "; ".join(f"**{k}** = {v}" for k, v in cells.items()) + ". The default cell is floe2d, default law, "
@@ -253,8 +265,10 @@ def engine_section(result: dict) -> list[str]:
         "the whole loop.",
         "",
         f"Machine load (5-min load average on {result.get('cores', '?')} cores) at the start and after each "
-        "pack: " + ", ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". Above the core count "
-        "every absolute number is inflated and noisy; the ratios of variants run in turn are the reliable part.",
+        "pack: " + ", ".join(f"{x:.1f}" for x in result.get("load_average_5min", [])) + ". The load does not "
+        "explain the spread of repeated runs (the reading below): the machine is a shared VM, a slow run a "
+        "disturbed one; the fastest repeat of each variant is the estimator, and ratios within one command the "
+        "comparison (absolute numbers move between commands).",
         "",
         "| pack | engine | pair style | law | cell | ranks | floes | steps | contacts | ns / floe-step | "
         "ns / contact-step | Pair % | Neigh % | Comm % | Modify % |",
@@ -282,7 +296,7 @@ def engine_section(result: dict) -> list[str]:
          ("LAMMPS", "floe2d", "matched", "lean"), ("LAMMPS", "floe2d", "matched", "former")),
         ("LIGGGHTS lean against LIGGGHTS former (the forcing cut in its deck)",
          (*lig, "matched", "lean"), (*lig, "matched", "former")),
-        ("**floerheo's default cell against LIGGGHTS, same (matched) law, both lean**",
+        ("**floerheo's lean cell (floe2d) against LIGGGHTS, same (matched) law, both lean**",
          ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean")),
         ("the same against LIGGGHTS lean without its enforce2d (were its deck to take that cut too)",
          ("LAMMPS", "floe2d", "matched", "lean"), (*lig, "matched", "lean, no enforce2d")),
@@ -317,11 +331,25 @@ def engine_section(result: dict) -> list[str]:
                          f"{speed_up:.2f}x shorter (the ranks' CPU time was {r2['cpu_share']:.2f} of their loops' wall time"
                          "). Its ns / contact-step is the Pair section's wall time scaled by that share: "
                          "not comparable with one rank's.")
+    fastest_deck = []    # against LIGGGHTS's fastest deck of each pack: a disturbed LIGGGHTS row cannot help
+    for pack in packs:
+        new = by.get((pack, "LAMMPS", "floe2d", "matched", "lean"))
+        lig_rows = [r for k, r in by.items() if k[0] == pack and k[1:3] == lig]
+        if new and lig_rows:
+            ref = min(lig_rows, key=lambda r: r["ns_per_floe_step"])
+            fastest_deck.append((pack, ref["ns_per_floe_step"] / new["ns_per_floe_step"], ref["cell"]))
+    if fastest_deck:
+        lines.append("- the same against the fastest of LIGGGHTS's three decks on each pack (they differ only in "
+                     "work removed: the fastest row is the least disturbed bound on LIGGGHTS's speed): "
+                     + "; ".join(f"{pack}: {x:.2f}x ({cell})" for pack, x, cell in fastest_deck) + ".")
     if against_liggghts:
-        met = min(against_liggghts) >= 1.5
+        low = min([*against_liggghts, *(x for _, x, _ in fastest_deck)])
+        met = low >= 1.5
         lines += ["", f"**Target (default cell >= 1.5x LIGGGHTS per floe-step on every pack): "
                   f"{'met' if met else 'not met'}** (lowest {min(against_liggghts):.3f}x over the "
-                  f"{len(against_liggghts)} packs measured)."]
+                  f"{len(against_liggghts)} packs measured against LIGGGHTS lean"
+                  + (f", {min(x for _, x, _ in fastest_deck):.3f}x against its fastest deck" if fastest_deck else "")
+                  + "; with the default cell's own law, the line above)."]
     if result.get("not_measured"):
         lines += ["", "Not measured: " + ", ".join(result["not_measured"]) + " (their prepared packs from "
                   "the preparation or the paper-size benchmark did not exist when this command ran)."]
@@ -339,6 +367,8 @@ def engine_reading(rows: list[dict]) -> list[str]:
     def part(r, name):
         return r["ns_per_floe_step"] * r["percent"][name] / 100
 
+    published = [r["percent"]["Neigh"] for r in rows if r["engine"] == lig[0] and r["pack"].startswith("published")]
+    neigh_lo, neigh_hi = (min(published), max(published)) if published else (np.nan, np.nan)
     per_pack, per_round = [], []
     for pack in packs:
         new, ref = by.get((pack, "LAMMPS", "floe2d", "matched", "lean")), by.get((pack, *lig, "matched", "lean"))
@@ -365,16 +395,17 @@ def engine_reading(rows: list[dict]) -> list[str]:
         "were charged that fraction of their cost. The earlier ratios against LIGGGHTS (0.98x and 1.19x for the "
         "lean cell as it was then, measured on a loaded machine, where the share also counted the other jobs' "
         "turns) understated floerheo's speed.",
-        "- Same law, same pack, same steps, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
+        "- Same law, same pack, both lean, floerheo against LIGGGHTS: " + "; ".join(per_pack) + ".",
         "- The target is judged on the matched law (what LIGGGHTS computes, like for like); with the project's "
         "own law the default cell's ratios are those of the line \"default cell with its own law\" above. The rows "
         "are the fastest of each variant's repeats (this machine is shared: a slow run is a disturbed run, never a "
-        "fast one)." + (" Round by round (the two run in turn, a few seconds apart): " + "; ".join(per_round) + "."
+        "fast one)." + (" Round by round (the two run in turn): " + "; ".join(per_round) + "."
                         if per_round else ""),
         "- The published packs are timed from rest over a short spin-up (10 s and 4 s, for their smaller time "
         "step): in the 31 601-floe pack under half the floes move by the window's end and the touching pairs "
         "grow from ~1 100 to ~7 100 through it (9 049 floes: ~1 000 to ~4 500), so these rows time a pack still "
-        "loading, with few contacts per floe, where LIGGGHTS's `bin` lists (Neigh 9-19 %) weigh most.",
+        f"loading, with few contacts per floe, where LIGGGHTS's `bin` lists (Neigh {neigh_lo:.0f}-{neigh_hi:.0f} %) "
+        "weigh most.",
         "- What the lean cell cut (former against lean, floe2d, same law) and what each piece bought: next "
         "section. The 2d pair style against granular in the same cell: the ratio above with Pair alone in "
         "brackets.",
