@@ -139,3 +139,18 @@ def test_network_failure_angle_from_the_joint_kinematics():
         assert_allclose(joints.network_failure(ks_over_kn, mu, r)[0],
                         0.5 * np.degrees(np.arctan(ks_over_kn / mu)), atol=0.01)
     assert joints.network_poisson_ratio(1.0) == 0.0
+
+
+def test_lineation_finds_two_fault_sets_and_not_diffuse_damage():
+    """Six straight faults at +-29.5 deg through a 25-floe-wide Poisson-disc pack: the lineation
+    peaks within 3 deg of +-theta (one strip of 4 km over a ~100 km fault is ~2 deg) and both stand
+    out of the random-draw level; as many joints drawn at random (diffuse damage) do not."""
+    p = pack.build_pack(100e3, 100e3, 4000.0, np.random.default_rng(2))
+    joints_xy = pack.joint_points_m(p)
+    faults = cracks.synthetic_faults(p, [(x, 50e3, s * 29.5, 200e3) for x in (10e3, 50e3, 90e3) for s in (1, -1)])
+    null = cracks.lineation_null(joints_xy, len(faults), 4000.0, np.random.default_rng(0))
+    m = cracks.lineation_modes(cracks.lineation(faults[["x", "y"]].to_numpy(), joints_xy, 4000.0), null)
+    assert m["lineation_two_sets"]
+    assert_allclose([m["lineation_pos_deg"], m["lineation_neg_deg"]], [29.5, -29.5], atol=3.0)
+    diffuse = joints_xy[np.random.default_rng(7).choice(len(joints_xy), len(faults), replace=False)]
+    assert not cracks.lineation_modes(cracks.lineation(diffuse, joints_xy, 4000.0), null)["lineation_two_sets"]

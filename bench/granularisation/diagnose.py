@@ -11,7 +11,13 @@ each hypothesis with the measurement that accepts or rejects it, on small packs.
    with the spec's and equal joint stiffnesses, Weibull 4 and equal strengths (the
    confinement sweep of run.py squeezes a pack by boundary tractions instead: no stress
    gradient, no coast).
-Writes diagnosis_{measurement,joints,wind}.csv and diagnosis.png here; runs in
+4. Loading by force or by displacement: packs twice as long as wide (240 x 120 km, rectangles
+   so that a fault need not run corner to corner) shortened along x, either by tractions on
+   their end strips ramped in time (force control, as the confinement sweep and the wind) or
+   by the end strips moved as rigid platens at a constant speed (displacement control); the
+   lineation of all interior breaks (cracks.lineation) against its random-draw level.
+Writes diagnosis_{measurement,joints,wind,loading}.csv, diagnosis.png and
+diagnosis_loading.png here; runs in
 results/bench_diagnosis/ (a finished run is reused).
 
     .venv/bin/python bench/granularisation/diagnose.py
@@ -136,6 +142,27 @@ WIND_VARIANTS = {"spec k_s, Weibull 4": {}, "k_s = k_n, Weibull 4": {"k_s_Pa_m":
                                                                                    "weibull_modulus": 0.0}}
 
 
+def _wind_lineation(out: Path, first: pd.DataFrame) -> dict:
+    """Lineation (cracks.lineation) of a wind run's early breaks more than two spacings from the
+    domain's edges, against the joints there (floes.csv, joints.csv of the run): angles from +x,
+    the wind's direction and the compressive axis."""
+    floes = pd.read_csv(out / "floes.csv").set_index("id")
+    bonds = pd.read_csv(out / "joints.csv")
+    fi, fj = floes.loc[bonds["id_i"]], floes.loc[bonds["id_j"]]
+    w = fi["r_m"].to_numpy() / (fi["r_m"].to_numpy() + fj["r_m"].to_numpy())
+    joint_xy = np.column_stack([fi["x_m"].to_numpy() + w * (fj["x_m"].to_numpy() - fi["x_m"].to_numpy()),
+                                fi["y_m"].to_numpy() + w * (fj["y_m"].to_numpy() - fi["y_m"].to_numpy())])
+    m, width, height = 2 * SPACING_M, floes["x_m"].max(), floes["y_m"].max()
+
+    def inside(x, y):
+        return (x > m) & (x < width - m) & (y > m) & (y < height - m)
+
+    breaks = first[inside(first["x"], first["y"])]
+    joints_in = joint_xy[inside(joint_xy[:, 0], joint_xy[:, 1])]
+    null = cracks.lineation_null(joints_in, len(breaks), SPACING_M, np.random.default_rng(0))
+    return cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joints_in, SPACING_M), null)
+
+
 def wind() -> tuple[pd.DataFrame, dict, float]:
     rows, early, cpu = [], {}, 0.0
     raw = gconfig.shared.read_yaml(REPO / "config" / "granularisation.yaml")
@@ -149,12 +176,84 @@ def wind() -> tuple[pd.DataFrame, dict, float]:
         cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
         breaks, series = read_breaks(out / "breaks.txt"), read_series(out / "series.txt")
         stats, first = cracks.summary(breaks, series, 0.6, 0.5, SMOOTH_DEG, RADIUS_M, BAND_M)
+        lineation = _wind_lineation(out, first)
         rows.append({"variant": name, "n_breaks": len(breaks), "n_early": stats["n_early"],
                      "confinement_ratio": stats["confinement_ratio"], "line_fraction": stats["line_fraction"],
                      **{f"line_{k}": v for k, v in stats["lines"].items()},
-                     **{f"joint_{k}": v for k, v in stats["shear"].items()}})
+                     **{f"joint_{k}": v for k, v in stats["shear"].items()}, **lineation})
         early[name] = first
     return pd.DataFrame(rows), early, cpu
+
+
+# Loading (hypothesis 4): two joint laws, three packs each, both controls.
+LOADING_SIZE_M = (240e3, 120e3)
+LOADING_SEEDS = (1, 2, 3)
+LOADING_LAWS = {"spec k_s, Weibull 4": (SPEC_KS, 4), "k_s = k_n, equal strengths": (1.0, 0)}
+T_LOADING_S, V_PLATEN, SIGMA_TRACTION_PA = 40000.0, 0.01, 2.0e5    # platens: 0.33 % shortening over the run
+
+
+def loading() -> tuple[pd.DataFrame, dict, float]:
+    """Uniaxial compression of the same packs by platens and by tractions; per run the lineation of
+    the interior breaks (more than two spacings from every edge; with tractions the first of them,
+    as many as the platens made) and its random-draw level."""
+    cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
+    j = cfg["joints"]
+    rows, maps, cpu = [], {}, 0.0
+    for law_name, (ks_over_kn, weibull) in LOADING_LAWS.items():
+        for seed in LOADING_SEEDS:
+            p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
+            variables = {"h": cfg["ice"]["thickness_m"], "rho": cfg["ice"]["density_kg_m3"],
+                         "joint_k_n": j["k_n_Pa_m"], "joint_k_s": ks_over_kn * j["k_n_Pa_m"],
+                         "joint_sigma_t": j["tensile_strength_Pa"], "joint_sigma_c": j["compressive_strength_Pa"],
+                         "joint_mu": j["friction"], "joint_zeta": j["damping_ratio"], "joint_weibull_m": weibull,
+                         "joint_seed": seed,
+                         "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": T_LOADING_S, "n_series": 200}
+            m = 2 * SPACING_M
+            joint_xy = pack.joint_points_m(p)
+            inside = ((joint_xy[:, 0] > m) & (joint_xy[:, 0] < p.width_m - m) & (joint_xy[:, 1] > m)
+                      & (joint_xy[:, 1] < p.height_m - m))
+            n_platens = None
+            for control in ("platens", "tractions"):
+                out = WORK / "loading" / f"{control}_{law_name.replace(' ', '_').replace(',', '').replace('=', 'eq')}_seed{seed}"
+                if not (out / "breaks.txt").exists():
+                    if control == "platens":
+                        confinement.run_platens(p, {**variables, "v_platen": V_PLATEN}, out)
+                    else:
+                        confinement.run(p, 0.0, {**variables, "sigma_max": SIGMA_TRACTION_PA}, out)
+                cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
+                breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
+                if control == "platens":
+                    n_platens = len(breaks)
+                else:    # force control runs away after its peak and breaks nearly every joint: its first
+                    breaks = breaks.iloc[:n_platens]    # breaks, as many as the platens made, are compared
+                null = cracks.lineation_null(joint_xy[inside], len(breaks), SPACING_M, np.random.default_rng(seed))
+                modes = cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside],
+                                                                SPACING_M), null)
+                lines = _modes(cracks.line_angles(breaks, RADIUS_M, BAND_M)["line_deg"].to_numpy())
+                rows.append({"control": control, "law": law_name, "seed": seed, "n_floes": p.n_floes,
+                             "n_interior_breaks": len(breaks), **modes,
+                             **{f"line_{k}": v for k, v in lines.items() if k in ("mode_pos_deg", "mode_neg_deg",
+                                                                                  "bimodal")}})
+                if seed == LOADING_SEEDS[0]:
+                    maps[(control, law_name)] = (breaks, p)
+    return pd.DataFrame(rows), maps, cpu
+
+
+def loading_figure(maps: dict, path: Path) -> None:
+    fig, axes = plt.subplots(2, 2, figsize=(11, 5.6))
+    for ax, ((control, law), (breaks, p)) in zip(axes.ravel(), sorted(maps.items())):
+        ax.scatter(p.x_m / 1e3, p.y_m / 1e3, s=1.5, c="0.8")
+        ax.scatter(breaks["x"] / 1e3, breaks["y"] / 1e3, s=4, c=breaks["time"], cmap="viridis")
+        for sign in (-1, 1):    # the conjugate directions through the centre
+            t = math.radians(sign * THETA)
+            ax.plot([120 - 60 * math.cos(t), 120 + 60 * math.cos(t)], [60 - 60 * math.sin(t), 60 + 60 * math.sin(t)],
+                    "k--", lw=0.8)
+        ax.set_aspect("equal")
+        ax.set_title(f"{control}, {law}, seed {LOADING_SEEDS[0]} (colour: time of break)", fontsize=8)
+        ax.set_xlabel("x [km] (compressed)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def figure(example: dict, weakest: dict, early: dict, path: Path) -> None:
@@ -201,10 +300,13 @@ def main() -> dict:
     meas, example = measurement()
     law, weakest = joint_law()
     wind_table, early, cpu = wind()
-    for name, table in (("measurement", meas), ("joints", law), ("wind", wind_table)):
+    loading_table, maps, loading_cpu = loading()
+    for name, table in (("measurement", meas), ("joints", law), ("wind", wind_table), ("loading", loading_table)):
         table.to_csv(HERE / f"diagnosis_{name}.csv", index=False)
     figure(example, weakest, early, HERE / "diagnosis.png")
-    return {"measurement": meas, "joints": law, "wind": wind_table, "wind_lammps_s": cpu}
+    loading_figure(maps, HERE / "diagnosis_loading.png")
+    return {"measurement": meas, "joints": law, "wind": wind_table, "wind_lammps_s": cpu, "loading": loading_table,
+            "loading_lammps_s": loading_cpu}
 
 
 if __name__ == "__main__":

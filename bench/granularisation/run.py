@@ -224,6 +224,55 @@ def diagnosis_section(diag: dict) -> list[str]:
         "",
         "![diagnosis](diagnosis.png)",
         "",
+        *loading_section(diag),
+    ]
+
+
+def loading_section(diag: dict) -> list[str]:
+    """H5 of section 4: the faults seen by the lineation of the whole break pattern."""
+    load, wind = diag["loading"], diag["wind"]
+
+    def angles(rows):
+        return np.abs(np.concatenate([rows["lineation_pos_deg"], rows["lineation_neg_deg"]]))
+
+    def summary(rows):
+        a = angles(rows)
+        return (f"both sets above the random-draw level in {int(rows['lineation_two_sets'].sum())} of {len(rows)} "
+                f"runs, |angle| median {np.median(a):.0f} deg (quartiles {np.percentile(a, 25):.0f}-"
+                f"{np.percentile(a, 75):.0f})")
+
+    platens, tractions = load[load["control"] == "platens"], load[load["control"] == "tractions"]
+    n_floes = int(load["n_floes"].median())
+    steeper = all(np.median(angles(rows)) > diagnose.THETA for rows in (platens, tractions, wind))
+    verdict = ("open: two fault sets form, steeper than theta" if steeper else
+               "open: two fault sets form; their angles against theta in the table")
+    return [
+        f"**H5, the pattern read as a whole** ({verdict}). Packs of about {n_floes} floes over {diagnose.LOADING_SIZE_M[0] / 1e3:.0f} x {diagnose.LOADING_SIZE_M[1] / 1e3:.0f} km (twice as "
+        "long as wide, so a fault need not run corner to corner) shortened along x, by rigid platens at "
+        f"{diagnose.V_PLATEN:g} m/s each (displacement control, `inputs/granularisation/uniaxial.lmp`) and by "
+        "tractions on the end strips ramped in time (force control, `biaxial.lmp` at R = 0; it runs away after "
+        "its peak and breaks nearly every joint, so its first breaks, as many as the platens made, are read); "
+        f"{len(diagnose.LOADING_SEEDS)} packs for each of two joint laws, "
+        f"{diag['loading_lammps_s']:.0f} s of LAMMPS. Read by the lineation (`cracks.lineation`: for each direction, "
+        "std / mean over strips one spacing wide of the broken share of their joints; a fault concentrates "
+        "breaks in a few strips along it; `tests/test_granularisation_cracks.py` recovers synthetic faults at "
+        "+-29.5 deg within 3 deg and rejects as many randomly drawn joints), against the 95th percentile of "
+        "its largest value over 40 random draws of as many joints (`lineation_null`). Platens: "
+        f"{summary(platens)}; tractions: {summary(tractions)}; theta = {diagnose.THETA:.1f} deg. The crack "
+        "lines of the same breaks (4 spacings' radius, `line_*`) peak at 0 in most runs: locally the breaks "
+        "run along the compression (axial splitting), and only the whole pattern shows the two inclined sets. "
+        "The wind runs of H4 (100 km square, coast downwind), read the same way over their early breaks: "
+        f"{summary(wind)}. So the disc pack does fault in two inclined sets in all three loadings, by force "
+        "or displacement alike, at angles that scatter from pack to pack about a median "
+        + ("above" if steeper else "near") + " theta: not yet bimodal crack orientations within a stated "
+        "tolerance of theta (the acceptance of this experiment).",
+        "",
+        *markdown_table(load, ["control", "law", "seed", "n_floes", "n_interior_breaks", "lineation_pos_deg",
+                               "lineation_pos", "lineation_neg_deg", "lineation_neg", "lineation_null",
+                               "lineation_two_sets", "line_mode_pos_deg", "line_mode_neg_deg"]),
+        "",
+        "![loading](diagnosis_loading.png)",
+        "",
     ]
 
 

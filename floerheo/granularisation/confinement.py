@@ -24,6 +24,7 @@ from . import pack as gpack
 from .breaks import read_breaks
 
 DECK = lammps_run.INPUTS_DIR / "granularisation" / "biaxial.lmp"
+PLATENS_DECK = lammps_run.INPUTS_DIR / "granularisation" / "uniaxial.lmp"
 
 
 def run(pack: gpack.BondedPack, confinement: float, variables: dict, out_dir) -> pd.DataFrame:
@@ -33,6 +34,18 @@ def run(pack: gpack.BondedPack, confinement: float, variables: dict, out_dir) ->
     gpack.write_data(out_dir / "pack.data", pack, variables["rho"] * variables["h"], 0.5 * pack.width_m)
     lammps_run.run_deck(DECK, {**variables, "confinement": confinement, "width": pack.width_m,
                                "height": pack.height_m},
+                        {name: out_dir / name for name in ("breaks.txt", "series.txt", "final.dump")},
+                        out_dir / "log.lammps", inputs={"pack.data": out_dir / "pack.data"})
+    return read_breaks(out_dir / "breaks.txt")
+
+
+def run_platens(pack: gpack.BondedPack, variables: dict, out_dir) -> pd.DataFrame:
+    """One uniaxial compression by platens (inputs/granularisation/uniaxial.lmp: the end strips
+    moved at v_platen, displacement control); returns its broken joints."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    gpack.write_data(out_dir / "pack.data", pack, variables["rho"] * variables["h"], 0.5 * pack.width_m)
+    lammps_run.run_deck(PLATENS_DECK, {**variables, "width": pack.width_m, "height": pack.height_m},
                         {name: out_dir / name for name in ("breaks.txt", "series.txt", "final.dump")},
                         out_dir / "log.lammps", inputs={"pack.data": out_dir / "pack.data"})
     return read_breaks(out_dir / "breaks.txt")

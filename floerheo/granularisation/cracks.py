@@ -14,6 +14,12 @@ folded to [-90, 90) deg:
   through shared floes within ``radius`` (consecutive segments of a crack path bound a
   common floe), kept where that run is straight (linearity 1 - lambda_2 / lambda_1).
 
+- lineation (``lineation``): the whole pattern at once, a Radon transform of the break
+  points: for each direction, how unevenly the breaks fall across strips one floe spacing wide
+  running that way (the std / mean of broken over all joints per strip). A fault concentrates
+  breaks in a few strips along its direction; diffuse, floe-by-floe damage leaves every
+  direction as even as a random draw of as many joints (``lineation_null``).
+
 Coulomb failure in uniaxial compression puts the conjugate crack lines at +-theta with
 tan(2 theta) = 1 / mu (spec section 2).
 """
@@ -26,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from .joints import conjugate_angle_rad
+from .pack import joint_points_m
 
 SHEAR_MODES = (3, 4)
 MAX_DIP_RATIO = 0.8    # bimodal: the density between the two peaks falls below 0.8 of the lower peak
@@ -111,9 +118,9 @@ def synthetic_faults(pack, segments) -> pd.DataFrame:
         along = (0.5 * (pack.x_m[i] + pack.x_m[j]) - x0) * d[0] + (0.5 * (pack.y_m[i] + pack.y_m[j]) - y0) * d[1]
         broken |= (side_i * side_j < 0) & (np.abs(along) <= 0.5 * length)
     k = np.flatnonzero(broken)
-    w = pack.r_m[i[k]] / (pack.r_m[i[k]] + pack.r_m[j[k]])
+    points = joint_points_m(pack)[k]
     dx, dy = pack.x_m[j[k]] - pack.x_m[i[k]], pack.y_m[j[k]] - pack.y_m[i[k]]
-    return pd.DataFrame({"x": pack.x_m[i[k]] + w * dx, "y": pack.y_m[i[k]] + w * dy,
+    return pd.DataFrame({"x": points[:, 0], "y": points[:, 1],
                          "psi_deg": np.degrees(np.arctan2(dy, dx)), "id_i": i[k] + 1, "id_j": j[k] + 1})
 
 
@@ -192,3 +199,45 @@ def summary(breaks: pd.DataFrame, series: pd.DataFrame, mu: float, early_fractio
            "shear": modes_deg(first["angle_deg"].to_numpy()[shear], smoothing_deg),
            "tension_fraction_early": float(np.mean(first["mode"].to_numpy() == 1)) if len(first) else math.nan}
     return out, first
+
+
+def lineation(break_xy: np.ndarray, joint_xy: np.ndarray, spacing_m: float, step_deg: float = 1.0,
+              min_joints: int = 5) -> pd.DataFrame:
+    """Contrast of the breaks across strips of width ``spacing_m`` [m] along each direction
+    ``angle_deg`` (from +x, [-90, 90)): the std / mean over strips of the broken share of the
+    joints in each strip (strips with at least ``min_joints`` joints). ``break_xy``: the broken
+    joints' points, ``joint_xy``: every joint's (the pack the breaks could have come from)."""
+    angles = np.arange(-90.0, 90.0, step_deg)
+    out = np.empty(angles.size)
+    for k, angle in enumerate(np.radians(angles)):
+        normal = np.array([-math.sin(angle), math.cos(angle)])
+        on_joints, on_breaks = joint_xy @ normal, break_xy @ normal
+        edges = np.arange(on_joints.min(), on_joints.max() + spacing_m, spacing_m)
+        joints_in, _ = np.histogram(on_joints, edges)
+        breaks_in, _ = np.histogram(on_breaks, edges)
+        full = joints_in >= min_joints
+        share = breaks_in[full] / joints_in[full]
+        out[k] = share.std() / share.mean() if share.mean() > 0 else math.nan
+    return pd.DataFrame({"angle_deg": angles, "contrast": out})
+
+
+def lineation_null(joint_xy: np.ndarray, n_breaks: int, spacing_m: float, rng: np.random.Generator,
+                   n_draw: int = 40, step_deg: float = 3.0) -> float:
+    """The 95th percentile, over ``n_draw`` random draws of ``n_breaks`` joints, of the largest
+    contrast over directions (``lineation``): what diffuse damage of as many breaks reaches by chance."""
+    peaks = [lineation(joint_xy[rng.choice(len(joint_xy), n_breaks, replace=False)], joint_xy, spacing_m,
+                       step_deg)["contrast"].max() for _ in range(n_draw)]
+    return float(np.percentile(peaks, 95))
+
+
+def lineation_modes(profile: pd.DataFrame, null: float) -> dict:
+    """The direction of largest contrast on each side of the axis (positive and negative
+    angles) and whether both stand out of the random-draw level ``null`` (two fault sets)."""
+    pos = profile[profile["angle_deg"] > 0]
+    neg = profile[profile["angle_deg"] < 0]
+    ip, ineg = pos["contrast"].idxmax(), neg["contrast"].idxmax()
+    out = {"lineation_pos_deg": float(pos.loc[ip, "angle_deg"]), "lineation_pos": float(pos.loc[ip, "contrast"]),
+           "lineation_neg_deg": float(neg.loc[ineg, "angle_deg"]), "lineation_neg": float(neg.loc[ineg, "contrast"]),
+           "lineation_null": null}
+    out["lineation_two_sets"] = bool(out["lineation_pos"] > null and out["lineation_neg"] > null)
+    return out

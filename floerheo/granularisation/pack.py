@@ -113,6 +113,14 @@ def build_pack(width_m: float, height_m: float, spacing_m: float, rng: np.random
     return BondedPack(pts[:, 0], pts[:, 1], r, kind, edges[~both_coast], width_m, height_m)
 
 
+def joint_points_m(pack: BondedPack) -> np.ndarray:
+    """Each joint's point [m], shape (n_joints, 2): on the line between its floes' centres, where
+    their discs' radii divide it (where the plugin records a break)."""
+    i, j = pack.bonds.T
+    w = pack.r_m[i] / (pack.r_m[i] + pack.r_m[j])
+    return np.column_stack([pack.x_m[i] + w * (pack.x_m[j] - pack.x_m[i]), pack.y_m[i] + w * (pack.y_m[j] - pack.y_m[i])])
+
+
 def max_bonds_per_floe(pack: BondedPack) -> int:
     return int(np.bincount(pack.bonds[:, 0], minlength=pack.n_floes).max())
 
