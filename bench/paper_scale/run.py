@@ -83,6 +83,17 @@ def workflow(config_path: Path, cfg: dict, path: str, cores: int, work: Path = W
     return time.perf_counter() - t0
 
 
+def code_version() -> str:
+    """The commit the group ran with, "+edited" where the engine's inputs (decks, plugins, package)
+    differed from it: what a finished group's numbers were computed by."""
+    repo = HERE.parents[1]
+    commit = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+    edited = subprocess.run(["git", "-C", str(repo), "status", "--porcelain", "inputs", "lmp_plugins", "floerheo"],
+                            capture_output=True, text=True).stdout.strip()
+    return commit + ("+edited" if edited else "")
+
+
 def run_group(cfg: dict, g: plan.GroupPlan, cores: int, config_path: Path = CONFIG, dest_root: Path = RESULTS,
               work: Path = WORK) -> dict:
     """Run one group through the workflow in ``work`` and copy its tables and cost to ``dest_root``."""
@@ -106,7 +117,7 @@ def run_group(cfg: dict, g: plan.GroupPlan, cores: int, config_path: Path = CONF
               "planned_core_hours": g.core_hours, "workflow_wall_s": wall_s, "cores": cores,
               "neighbours_per_floe": neighbours_per_floe(shear_log), "host": host(),
               "load_average_1min_end": os.getloadavg()[0],
-              "date_utc": time.strftime("%Y-%m-%d", time.gmtime()),
+              "date_utc": time.strftime("%Y-%m-%d", time.gmtime()), "code": code_version(),
               "measured_over_planned": shear_cpu / 3600.0 / g.core_hours if g.core_hours else None}
     (dest / RECORD).write_text(json.dumps(record, indent=2) + "\n")
     return record
