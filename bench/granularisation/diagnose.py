@@ -198,7 +198,7 @@ def loading() -> tuple[pd.DataFrame, dict, float]:
     as many as the platens made) and its random-draw level."""
     cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
     j = cfg["joints"]
-    rows, maps, cpu = [], {}, 0.0
+    rows, maps, profiles, cpu = [], {}, {}, 0.0
     for law_name, (ks_over_kn, weibull) in LOADING_LAWS.items():
         for seed in LOADING_SEEDS:
             p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
@@ -227,8 +227,9 @@ def loading() -> tuple[pd.DataFrame, dict, float]:
                 else:    # force control runs away after its peak and breaks nearly every joint: its first
                     breaks = breaks.iloc[:n_platens]    # breaks, as many as the platens made, are compared
                 null = cracks.lineation_null(joint_xy[inside], len(breaks), SPACING_M, np.random.default_rng(seed))
-                modes = cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside],
-                                                                SPACING_M), null)
+                profile = cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside], SPACING_M)
+                modes = cracks.lineation_modes(profile, null)
+                profiles[(control, law_name, seed)] = (profile, null)
                 lines = _modes(cracks.line_angles(breaks, RADIUS_M, BAND_M)["line_deg"].to_numpy())
                 rows.append({"control": control, "law": law_name, "seed": seed, "n_floes": p.n_floes,
                              "n_interior_breaks": len(breaks), **modes,
@@ -236,12 +237,12 @@ def loading() -> tuple[pd.DataFrame, dict, float]:
                                                                                   "bimodal")}})
                 if seed == LOADING_SEEDS[0]:
                     maps[(control, law_name)] = (breaks, p)
-    return pd.DataFrame(rows), maps, cpu
+    return pd.DataFrame(rows), (maps, profiles), cpu
 
 
-def loading_figure(maps: dict, path: Path) -> None:
-    fig, axes = plt.subplots(2, 2, figsize=(11, 5.6))
-    for ax, ((control, law), (breaks, p)) in zip(axes.ravel(), sorted(maps.items())):
+def loading_figure(maps: dict, profiles: dict, path: Path) -> None:
+    fig, axes = plt.subplots(2, 3, figsize=(15, 5.6), gridspec_kw={"width_ratios": [1, 1, 0.8]})
+    for ax, ((control, law), (breaks, p)) in zip(axes[:, :2].ravel(), sorted(maps.items())):
         ax.scatter(p.x_m / 1e3, p.y_m / 1e3, s=1.5, c="0.8")
         ax.scatter(breaks["x"] / 1e3, breaks["y"] / 1e3, s=4, c=breaks["time"], cmap="viridis")
         for sign in (-1, 1):    # the conjugate directions through the centre
@@ -251,6 +252,18 @@ def loading_figure(maps: dict, path: Path) -> None:
         ax.set_aspect("equal")
         ax.set_title(f"{control}, {law}, seed {LOADING_SEEDS[0]} (colour: time of break)", fontsize=8)
         ax.set_xlabel("x [km] (compressed)")
+    for ax, control in zip(axes[:, 2], ("platens", "tractions")):
+        for (c, law, seed), (profile, null) in profiles.items():
+            if c == control:
+                ax.plot(profile["angle_deg"], profile["contrast"] / null, lw=1,
+                                ls="-" if law == next(iter(LOADING_LAWS)) else ":")
+        ax.axhline(1.0, color="k", lw=0.8)
+        for sign in (-1, 1):
+            ax.axvline(sign * THETA, color="k", ls="--", lw=0.8)
+        ax.set_xlim(-90, 90)
+        ax.set_xlabel("direction from the compressed axis [deg]")
+        ax.set_ylabel("lineation / random-draw level")
+        ax.set_title(f"{control}: 6 runs (solid: spec law, dotted: k_s = k_n)", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -300,11 +313,11 @@ def main() -> dict:
     meas, example = measurement()
     law, weakest = joint_law()
     wind_table, early, cpu = wind()
-    loading_table, maps, loading_cpu = loading()
+    loading_table, (maps, profiles), loading_cpu = loading()
     for name, table in (("measurement", meas), ("joints", law), ("wind", wind_table), ("loading", loading_table)):
         table.to_csv(HERE / f"diagnosis_{name}.csv", index=False)
     figure(example, weakest, early, HERE / "diagnosis.png")
-    loading_figure(maps, HERE / "diagnosis_loading.png")
+    loading_figure(maps, profiles, HERE / "diagnosis_loading.png")
     return {"measurement": meas, "joints": law, "wind": wind_table, "wind_lammps_s": cpu, "loading": loading_table,
             "loading_lammps_s": loading_cpu}
 
