@@ -263,7 +263,9 @@ def loading_figure(maps: dict, profiles: dict, path: Path) -> None:
         ax.set_xlim(-90, 90)
         ax.set_xlabel("direction from the compressed axis [deg]")
         ax.set_ylabel("lineation / random-draw level")
-        ax.set_title(f"{control}: 6 runs (solid: spec law, dotted: k_s = k_n)", fontsize=8)
+        n_runs = sum(c == control for c, _, _ in profiles)
+        ax.set_title(f"{control}: {n_runs} runs (solid: {next(iter(LOADING_LAWS))}, dotted: the other law)",
+                     fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
