@@ -146,12 +146,11 @@ def _wind_lineation(out: Path, first: pd.DataFrame) -> dict:
     """Lineation (cracks.lineation) of a wind run's early breaks more than two spacings from the
     domain's edges, against the joints there (floes.csv, joints.csv of the run): angles from +x,
     the wind's direction and the compressive axis."""
-    floes = pd.read_csv(out / "floes.csv").set_index("id")
+    floes = pd.read_csv(out / "floes.csv")
+    row_of = pd.Series(np.arange(len(floes)), index=floes["id"])
     bonds = pd.read_csv(out / "joints.csv")
-    fi, fj = floes.loc[bonds["id_i"]], floes.loc[bonds["id_j"]]
-    w = fi["r_m"].to_numpy() / (fi["r_m"].to_numpy() + fj["r_m"].to_numpy())
-    joint_xy = np.column_stack([fi["x_m"].to_numpy() + w * (fj["x_m"].to_numpy() - fi["x_m"].to_numpy()),
-                                fi["y_m"].to_numpy() + w * (fj["y_m"].to_numpy() - fi["y_m"].to_numpy())])
+    joint_xy = pack.joint_points_of(floes["x_m"], floes["y_m"], floes["r_m"],
+                                    np.column_stack([row_of[bonds["id_i"]], row_of[bonds["id_j"]]]))
     m, width, height = 2 * SPACING_M, floes["x_m"].max(), floes["y_m"].max()
 
     def inside(x, y):

@@ -326,15 +326,17 @@ def pack_dir(label: str) -> Path:
     return WORK / re.sub(r"[^a-z0-9]+", "_", label.lower())
 
 
-def _keep(best: dict, row: dict) -> None:
-    """Keep the fastest repeat of each variant, with every repeat's ns / floe-step in turn
-    (``rounds``: the k-th entries of two variants of a pack ran in the same round)."""
-    key = (row["engine"], row["pair"], row["law"], row["cell"], row["mpi_tasks"])
+def keep_fastest(best: dict, key, row: dict) -> None:
+    """Keep the fastest repeat of each variant (``key``) in ``best``, with every repeat's
+    ns / floe-step in turn (``rounds``: the k-th entries of two variants ran in the same round)."""
     rounds = best.get(key, {}).get("rounds", []) + [row["ns_per_floe_step"]]
-    row["repeats"] = len(rounds)
     if key not in best or row["seconds"] < best[key]["seconds"]:
         best[key] = row
     best[key]["repeats"], best[key]["rounds"] = len(rounds), rounds
+
+
+def _keep(best: dict, row: dict) -> None:
+    keep_fastest(best, (row["engine"], row["pair"], row["law"], row["cell"], row["mpi_tasks"]), row)
     print(row["engine"], row["pair"], row["law"], row["cell"], f"{row['mpi_tasks']} rank(s)",
           f"{row['ns_per_floe_step']:.1f} ns/floe-step",
           f"(CPU share {row['cpu_share']:.2f})", flush=True)

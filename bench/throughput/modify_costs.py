@@ -79,10 +79,7 @@ def main():
             row = engines._row("LAMMPS", "floe2d", engines.DEFAULT_LAW, label, run.log_text, 1, float("nan"))
             row["variant"], row["change"] = name, what
             row["modify_ns_per_floe_step"] = row["ns_per_floe_step"] * row["percent"]["Modify"] / 100
-            rounds = best.get(name, {}).get("rounds", []) + [row["ns_per_floe_step"]]
-            if name not in best or row["seconds"] < best[name]["seconds"]:
-                best[name] = row
-            best[name]["rounds"] = rounds    # every repeat, in turn
+            engines.keep_fastest(best, name, row)
             print(name, f"{row['ns_per_floe_step']:.1f} ns/floe-step, Modify {row['modify_ns_per_floe_step']:.1f}",
                   flush=True)
     result = {"machine": f"{platform.machine()}, {platform.node()}", "pack": label, "rows": list(best.values()),

@@ -243,6 +243,15 @@ def modify_reading(rows: list[dict]) -> list[str]:
     ]
 
 
+LIGGGHTS = ("LIGGGHTS 3.8", "gran hooke/stiffness")    # (engine, pair style) of its rows
+
+
+def one_rank_variants(rows: list[dict]) -> dict:
+    """The one-rank rows of engines.json by (pack, engine, pair style, law's short name, cell)."""
+    return {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows
+            if r.get("mpi_tasks", 1) == 1}
+
+
 def engine_section(result: dict) -> list[str]:
     """The table of bench/throughput/engines.py: pair styles, cells and LIGGGHTS on the same packs."""
     rows = result["rows"]
@@ -284,9 +293,8 @@ def engine_section(result: dict) -> list[str]:
     lines += ["", "Laws: default = coeff_restitution, x_gamma_t 0.5 (the project's); matched = mass_velocity, no "
               "tangential damping (what LIGGGHTS's hooke/stiffness computes).", "",
               "Speed ratios (per floe-step, same pack; > 1: the first is faster):", ""]
-    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows
-          if r.get("mpi_tasks", 1) == 1}
-    lig = ("LIGGGHTS 3.8", "gran hooke/stiffness")
+    by = one_rank_variants(rows)
+    lig = LIGGGHTS
     comparisons = [
         ("default cell against the former default cell (granular, former)",
          ("LAMMPS", "floe2d", "default", "lean"), ("LAMMPS", "granular", "default", "former")),
@@ -359,9 +367,8 @@ def engine_section(result: dict) -> list[str]:
 
 def engine_reading(rows: list[dict]) -> list[str]:
     """What the engines table says, its numbers taken from the rows."""
-    lig = ("LIGGGHTS 3.8", "gran hooke/stiffness")
-    by = {(r["pack"], r["engine"], r["pair"], r["law"].split(" (")[0], r["cell"]): r for r in rows
-          if r.get("mpi_tasks", 1) == 1}
+    lig = LIGGGHTS
+    by = one_rank_variants(rows)
     packs = list(dict.fromkeys(r["pack"] for r in rows))
 
     def part(r, name):

@@ -116,9 +116,16 @@ def build_pack(width_m: float, height_m: float, spacing_m: float, rng: np.random
 def joint_points_m(pack: BondedPack) -> np.ndarray:
     """Each joint's point [m], shape (n_joints, 2): on the line between its floes' centres, where
     their discs' radii divide it (where the plugin records a break)."""
-    i, j = pack.bonds.T
-    w = pack.r_m[i] / (pack.r_m[i] + pack.r_m[j])
-    return np.column_stack([pack.x_m[i] + w * (pack.x_m[j] - pack.x_m[i]), pack.y_m[i] + w * (pack.y_m[j] - pack.y_m[i])])
+    return joint_points_of(pack.x_m, pack.y_m, pack.r_m, pack.bonds)
+
+
+def joint_points_of(x_m, y_m, r_m, bonds) -> np.ndarray:
+    """joint_points_m from floe centres and radii [m] (arrays by floe index) and the (n_joints, 2)
+    floe-index pairs of the joints."""
+    x_m, y_m, r_m = (np.asarray(a, dtype=float) for a in (x_m, y_m, r_m))
+    i, j = np.asarray(bonds).T
+    w = r_m[i] / (r_m[i] + r_m[j])
+    return np.column_stack([x_m[i] + w * (x_m[j] - x_m[i]), y_m[i] + w * (y_m[j] - y_m[i])])
 
 
 def max_bonds_per_floe(pack: BondedPack) -> int:
