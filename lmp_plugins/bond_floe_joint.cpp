@@ -25,7 +25,7 @@ static const char *REF_FIX_ID = "FLOERHEO_JOINT_REF";
 
 BondFloeJoint::BondFloeJoint(LAMMPS *lmp) :
     Bond(lmp), k_n(nullptr), k_s(nullptr), sigma_t(nullptr), sigma_c(nullptr), mu(nullptr),
-    thick(nullptr), l_factor(nullptr), zeta(nullptr), weibull_m(0.0), weibull_seed(0),
+    thick(nullptr), l_factor(nullptr), zeta(nullptr), weibull_m(0.0), bending(0.0), weibull_seed(0),
     breaks_fp(nullptr), ref_index(-1), broken_energy(0.0)
 {
   partial_flag = 1;    // broken joints get bond type 0
@@ -76,12 +76,19 @@ void BondFloeJoint::settings(int narg, char **arg)
         error->all(FLERR, "bond_style floe/joint: weibull modulus must be >= 0 (0: equal strengths), got {}",
                    weibull_m);
       iarg += 3;
+    } else if (strcmp(arg[iarg], "bending") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "bond_style floe/joint bending", error);
+      bending = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (bending < 0.0)
+        error->all(FLERR, "bond_style floe/joint: bending factor must be >= 0 (0: no bending stiffness), got {}",
+                   bending);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "breaks") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "bond_style floe/joint breaks", error);
       breaks_path = arg[iarg + 1];
       iarg += 2;
     } else {
-      error->all(FLERR, "Unknown bond_style floe/joint keyword: {} (allowed: weibull, breaks)", arg[iarg]);
+      error->all(FLERR, "Unknown bond_style floe/joint keyword: {} (allowed: weibull, bending, breaks)", arg[iarg]);
     }
   }
 }
@@ -239,15 +246,20 @@ void BondFloeJoint::compute(int eflag, int vflag)
 
     const double dn = r - r0;
     const double ds = -(a1 * std::sin(b1) + a2 * std::sin(b2));
+    const double bend = b2 - b1;             // relative rotation of the floes (rad)
     const double sn = k_n[type] * dn;        // Pa, tension > 0
     const double tau = k_s[type] * ds;       // Pa
-    const double area = thick[type] * l_factor[type] * 2.0 * std::fmin(radius[i1], radius[i2]);    // h L, m^2
-    const double energy = 0.5 * area * (k_n[type] * dn * dn + k_s[type] * ds * ds);
+    const double length = l_factor[type] * 2.0 * std::fmin(radius[i1], radius[i2]);    // L, m
+    const double area = thick[type] * length;    // h L, m^2
+    const double k_bend = bending * k_n[type] * thick[type] * length * length * length / 12.0;    // N m rad^-1
+    const double energy = 0.5 * area * (k_n[type] * dn * dn + k_s[type] * ds * ds) + 0.5 * k_bend * bend * bend;
 
-    // failure: the Coulomb envelope with its tension tip, and the compressive cap
+    // failure: the Coulomb envelope with its tension tip, and the compressive cap, on the
+    // joint's edges (bending opens one edge and closes the other by (L/2) |bend|)
+    const double s_bend = (bending > 0.0) ? k_n[type] * 0.5 * length * std::fabs(bend) : 0.0;    // Pa
     int mode = 0;
-    if (sn <= -s * sigma_c[type]) mode = 2;
-    else if (std::fabs(tau) >= mu[type] * (s * sigma_t[type] - sn)) {
+    if (sn - s_bend <= -s * sigma_c[type]) mode = 2;
+    else if (std::fabs(tau) >= mu[type] * (s * sigma_t[type] - sn - s_bend)) {
       if (dn > 0.0) mode = (std::fabs(ds) < dn) ? 1 : 3;
       else mode = 4;
     }
@@ -278,10 +290,18 @@ void BondFloeJoint::compute(int eflag, int vflag)
     f[i1][0] += fx;
     f[i1][1] += fy;
     torque[i1][2] += slip * c1;
+    double moment = 0.0;    // N m on floe 1 (floe 2 gets the opposite): -dU/dphi_1 plus a dashpot
+    if (k_bend > 0.0) {
+      const double inertia1 = 0.5 * rmass[i1] * radius[i1] * radius[i1];    // discs
+      const double inertia2 = 0.5 * rmass[i2] * radius[i2] * radius[i2];
+      const double i_eff = inertia1 * inertia2 / (inertia1 + inertia2);
+      moment = k_bend * bend + 2.0 * zeta[type] * std::sqrt(i_eff * k_bend) * (omega[i2][2] - omega[i1][2]);
+      torque[i1][2] += moment;
+    }
     if (newton_bond || i2 < nlocal) {
       f[i2][0] -= fx;
       f[i2][1] -= fy;
-      torque[i2][2] += slip * c2;
+      torque[i2][2] += slip * c2 - moment;
     }
     if (evflag) ev_tally_xyz(i1, i2, nlocal, newton_bond, energy, fx, fy, 0.0, -dx, -dy, 0.0);
   }

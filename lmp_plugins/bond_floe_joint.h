@@ -27,12 +27,21 @@
      3 shear, opening  Coulomb, delta_n > 0 and |delta_s| >= delta_n
      4 shear, closing  Coulomb, delta_n <= 0
 
+   Bending (keyword bending F, default F = 0: off): the joint band also resists the floes'
+   relative rotation dphi = (phi_j - phi0_j) - (phi_i - phi0_i), as a beam of width L bends:
+   moment M = k_b dphi with k_b = F k_n h L^3 / 12 (N m rad^-1), energy k_b dphi^2 / 2. Its ends
+   then open or close by (L/2) |dphi|, so the failure rule reads the edge stresses:
+     Coulomb on the most stretched edge: |tau| >= mu (s sigma_t - sigma_n - k_n (L/2) |dphi|)
+     compressive cap on the other edge:  sigma_n - k_n (L/2) |dphi| <= -s sigma_c
+   Without it two discs joined at one point roll on each other freely, which a pack of
+   floes frozen along edges of length L cannot do.
+
    Heterogeneous strength: s is drawn once per joint from a Weibull distribution of
    modulus m scaled to mean 1 (keyword weibull m seed; m = 0: s = 1), from a hash of the
    two floe ids, so it does not depend on the number of MPI ranks.
 
    Syntax:
-     bond_style floe/joint [weibull m seed] [breaks FILE]
+     bond_style floe/joint [weibull m seed] [bending F] [breaks FILE]
      bond_coeff T k_n k_s sigma_t sigma_c mu h l_factor zeta
    Needs atom_style bpm/sphere (the quaternion gives each floe's angle), dimension 2 and
    newton_bond on (each joint lives on one floe, so breaking changes one bond list).
@@ -70,6 +79,7 @@ class BondFloeJoint : public Bond {
  private:
   double *k_n, *k_s, *sigma_t, *sigma_c, *mu, *thick, *l_factor, *zeta;
   double weibull_m;
+  double bending;        // F: the share of the band's bending stiffness k_n h L^3 / 12 (0: none)
   int weibull_seed;
   std::string breaks_path;
   FILE *breaks_fp;

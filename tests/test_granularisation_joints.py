@@ -138,3 +138,52 @@ def test_spinning_floe_breaks_the_joint_in_shear(tmp_path):
     assert_allclose(rec["delta_s"], -R0 / 2 * math.sin(rec["step"] * DT * omega), rtol=1e-6)
     assert abs(rec["delta_n"]) < 1e-9
     assert 0.0 <= _on_envelope(rec["delta_n"], rec["delta_s"]) <= 1e-3
+
+
+def _spin_floe_2(tmp_path, omega, n_steps, bending):
+    run_lmp(DECKS / "two_floe_joint.lmp", tmp_path,
+            {"path": "rotate", "omega": omega, "dt": DT, "n_steps": n_steps, "n_out": n_steps, "gap": GAP,
+             "radius": R, "joint_k_n": K_N, "joint_sigma_t": SIGMA_T, "joint_sigma_c": SIGMA_C,
+             "joint_mu": MU, "joint_l_factor": L_FACTOR, "h": H, "nu": NU, "joint_bending": bending})
+
+
+def test_bending_joint_resists_relative_rotation(tmp_path):
+    """With bending F the spun floe 2 feels, besides the slip's torque, the band's moment
+    -k_b phi_2, k_b = F k_n h L^3 / 12; held floe 1 gets +k_b phi_2."""
+    bending, omega, n_steps = 0.5, 1.0e-4, 2000
+    _spin_floe_2(tmp_path, omega, n_steps, bending)
+    phi = omega * n_steps * DT
+    a = R0 / 2
+    slip = K_S * AREA * (-a * math.sin(phi))             # N, the slip force at the joint
+    k_b = bending * K_N * H * (L_FACTOR * 2 * R) ** 3 / 12.0
+    rows = (tmp_path / "state.dump").read_text().splitlines()[-2:]
+    tq1, tq2 = float(rows[0].split()[5]), float(rows[1].split()[5])
+    # d(delta_s)/d(phi_1) = -a cos(0), d(delta_s)/d(phi_2) = -a cos(phi)
+    assert_allclose(tq1, slip * a + k_b * phi, rtol=1e-6)
+    assert_allclose(tq2, slip * a * math.cos(phi) - k_b * phi, rtol=1e-6)
+
+
+def test_bending_joint_breaks_on_its_edge_stress(tmp_path):
+    """Bending opens the joint's edge by (L/2) phi: the spun floe breaks the joint where
+    k_s a sin(phi) = mu (sigma_t - k_n (L/2) phi), earlier than without bending."""
+    from scipy.optimize import brentq
+
+    a, half_length = R0 / 2, L_FACTOR * R
+    phi_c = brentq(lambda p: K_S * a * math.sin(p) - MU * (SIGMA_T - K_N * half_length * p), 0.0, 1.0)
+    phi_free = math.asin(MU * SIGMA_T / K_S / a)
+    assert phi_c < 0.6 * phi_free    # the edge stress matters at this size
+    omega = REL_STEP * phi_c / DT
+    _spin_floe_2(tmp_path, omega, int(1.5 / REL_STEP), 1.0)
+    rec = read_breaks(tmp_path / "breaks.txt").iloc[0]
+    assert_allclose(rec["step"] * DT * omega, phi_c, rtol=1e-3)
+    assert rec["mode"] == 4    # no opening at the centre: shear, closing side of the record
+
+
+def test_bending_factor_must_not_be_negative(tmp_path):
+    from .conftest import lmp_refusal
+
+    log = lmp_refusal(tmp_path, "\n".join([
+        f"plugin load {plugins.PLUGIN_DIR}/floerheoplugin.so", "dimension 2", "atom_style bpm/sphere",
+        "region b block 0 1 0 1 -1 1", "create_box 1 b bond/types 1 extra/bond/per/atom 2",
+        "bond_style floe/joint bending -1"]))
+    assert "bending factor must be >= 0" in log

@@ -66,7 +66,7 @@ def deck_variables(cfg: dict, stress_pa: float, floes: pd.DataFrame) -> dict:
         "joint_k_n": j["k_n_Pa_m"], "joint_k_s": gconfig.shear_stiffness_Pa_m(cfg),
         "joint_sigma_t": j["tensile_strength_Pa"], "joint_sigma_c": j["compressive_strength_Pa"],
         "joint_mu": j["friction"], "joint_l_factor": j["length_factor"], "joint_zeta": j["damping_ratio"],
-        "joint_weibull_m": j["weibull_modulus"], "joint_seed": cfg["seed"],
+        "joint_weibull_m": j["weibull_modulus"], "joint_bending": j["bending_factor"], "joint_seed": cfg["seed"],
         "skin": 0.1 * float(floes["r_m"].mean()), "bond_cutoff": 2.5 * cfg["domain"]["floe_spacing_m"],
     }
 
