@@ -28,3 +28,22 @@ def test_squeezed_pack_breaks_in_the_interior_with_the_theory_beside(tmp_path):
     assert_allclose(row["sigma_2_theory_Pa"], joints.homogeneous_failure_stress(0.1, LAW)[0])
     # the first interior joint breaks once the load has grown, and below the peak load
     assert 0 < row["sigma_2_first_interior_Pa"] < 2.0e5
+
+
+def test_confining_stress_on_the_sides_strengthens_a_platen_test(tmp_path):
+    """uniaxial.lmp with sigma_lateral: the side strips are pushed in (the pack narrows while the
+    traction is ramped in) and the peak platen stress grows with the confining stress, as any
+    frictional envelope has it; free sides are the default."""
+    p = pack.build_pack(48e3, 24e3, 4e3, np.random.default_rng(3))
+    platens = {**VARIABLES, "v_platen": 0.01, "t_ramp": 20000.0, "n_series": 100}
+    peaks, series = {}, {}
+    for sigma_1 in (0.0, 4000.0):
+        out = tmp_path / f"sigma1_{sigma_1:g}"
+        confinement.run_platens(p, {**platens, "sigma_lateral": sigma_1, "t_confine": 2000.0}, out)
+        series[sigma_1] = pd.read_csv(out / "series.txt", sep=" ")
+        peaks[sigma_1] = -series[sigma_1]["sigma_2"].min()
+    assert peaks[4000.0] > peaks[0.0] + 4000.0    # a friction angle above zero: slope N > 1
+    confined = series[4000.0].set_index("time")["width_y"]
+    assert confined.loc[2000.0] < confined.loc[0.0]
+    log = (tmp_path / "sigma1_0" / "log.lammps").read_text()
+    assert "confine_bottom" not in log    # no side traction fix without a confining stress

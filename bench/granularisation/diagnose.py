@@ -187,26 +187,23 @@ def wind() -> tuple[pd.DataFrame, dict, float]:
 # Loading (hypothesis 4): two joint laws, three packs each, both controls.
 LOADING_SIZE_M = (240e3, 120e3)
 LOADING_SEEDS = (1, 2, 3)
-LOADING_LAWS = {"spec k_s, Weibull 4": (SPEC_KS, 4), "k_s = k_n, equal strengths": (1.0, 0)}
+# law: (k_s / k_n, Weibull modulus, bending factor of the joint band)
+LOADING_LAWS = {"spec k_s, Weibull 4": (SPEC_KS, 4, 0.0), "k_s = k_n, equal strengths": (1.0, 0, 0.0),
+                "spec k_s, Weibull 4, bending": (SPEC_KS, 4, 1.0),
+                "k_s = k_n, equal strengths, bending": (1.0, 0, 1.0)}
 T_LOADING_S, V_PLATEN, SIGMA_TRACTION_PA = 40000.0, 0.01, 2.0e5    # platens: 0.33 % shortening over the run
 
 
-def loading() -> tuple[pd.DataFrame, dict, float]:
+def loading() -> tuple[pd.DataFrame, dict, dict]:
     """Uniaxial compression of the same packs by platens and by tractions; per run the lineation of
     the interior breaks (more than two spacings from every edge; with tractions the first of them,
-    as many as the platens made) and its random-draw level."""
+    as many as the platens made) and its random-draw level; the LAMMPS CPU seconds per bending factor."""
     cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
-    j = cfg["joints"]
-    rows, maps, profiles, cpu = [], {}, {}, 0.0
-    for law_name, (ks_over_kn, weibull) in LOADING_LAWS.items():
+    rows, maps, profiles, cpu = [], {}, {}, {}
+    for law_name, (ks_over_kn, weibull, bending) in LOADING_LAWS.items():
         for seed in LOADING_SEEDS:
             p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
-            variables = {"h": cfg["ice"]["thickness_m"], "rho": cfg["ice"]["density_kg_m3"],
-                         "joint_k_n": j["k_n_Pa_m"], "joint_k_s": ks_over_kn * j["k_n_Pa_m"],
-                         "joint_sigma_t": j["tensile_strength_Pa"], "joint_sigma_c": j["compressive_strength_Pa"],
-                         "joint_mu": j["friction"], "joint_zeta": j["damping_ratio"], "joint_weibull_m": weibull,
-                         "joint_seed": seed,
-                         "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": T_LOADING_S, "n_series": 200}
+            variables = _loading_variables(cfg, ks_over_kn, weibull, bending, seed)
             m = 2 * SPACING_M
             joint_xy = pack.joint_points_m(p)
             inside = ((joint_xy[:, 0] > m) & (joint_xy[:, 0] < p.width_m - m) & (joint_xy[:, 1] > m)
@@ -219,7 +216,7 @@ def loading() -> tuple[pd.DataFrame, dict, float]:
                         confinement.run_platens(p, {**variables, "v_platen": V_PLATEN}, out)
                     else:
                         confinement.run(p, 0.0, {**variables, "sigma_max": SIGMA_TRACTION_PA}, out)
-                cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
+                cpu[bending] = cpu.get(bending, 0.0) + sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
                 breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
                 if control == "platens":
                     n_platens = len(breaks)
@@ -230,13 +227,141 @@ def loading() -> tuple[pd.DataFrame, dict, float]:
                 modes = cracks.lineation_modes(profile, null)
                 profiles[(control, law_name, seed)] = (profile, null)
                 lines = _modes(cracks.line_angles(breaks, RADIUS_M, BAND_M)["line_deg"].to_numpy())
-                rows.append({"control": control, "law": law_name, "seed": seed, "n_floes": p.n_floes,
+                rows.append({"control": control, "law": law_name, "bending": bending, "seed": seed, "n_floes": p.n_floes,
                              "n_interior_breaks": len(breaks), **modes,
                              **{f"line_{k}": v for k, v in lines.items() if k in ("mode_pos_deg", "mode_neg_deg",
                                                                                   "bimodal")}})
-                if seed == LOADING_SEEDS[0]:
+                if seed == LOADING_SEEDS[0] and bending == 0.0:
                     maps[(control, law_name)] = (breaks, p)
     return pd.DataFrame(rows), (maps, profiles), cpu
+
+
+# The pack's own strength envelope (hypothesis 7): platen tests at constant confining stress.
+ENVELOPE_SIGMA_1_PA = (0.0, 1000.0, 2500.0, 5000.0, 10000.0)
+ENVELOPE_LAW = "spec k_s, Weibull 4"
+
+
+def _loading_variables(cfg: dict, ks_over_kn: float, weibull: float, bending: float, seed: int) -> dict:
+    j = cfg["joints"]
+    return {"h": cfg["ice"]["thickness_m"], "rho": cfg["ice"]["density_kg_m3"],
+            "joint_k_n": j["k_n_Pa_m"], "joint_k_s": ks_over_kn * j["k_n_Pa_m"],
+            "joint_sigma_t": j["tensile_strength_Pa"], "joint_sigma_c": j["compressive_strength_Pa"],
+            "joint_mu": j["friction"], "joint_zeta": j["damping_ratio"], "joint_weibull_m": weibull,
+            "joint_bending": bending, "joint_seed": seed,
+            "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": T_LOADING_S, "n_series": 200}
+
+
+def dilatancy_angle_deg(series: pd.DataFrame, length_m: float, v_platen: float, level: float = 0.8) -> float:
+    """The pack's dilatancy angle through its peak (2d), sin psi = (d eps_l - d eps_a) / (d eps_l + d eps_a),
+    over the loading from ``level`` of the peak stress before it to ``level`` after it (or the end);
+    eps_a the shortening between the platens (2 v t / length), eps_l the widening of the side strips.
+    NaN where the widening outruns the shortening by more than the formula allows (blocks drifting apart)."""
+    stress = -series["sigma_2"].to_numpy()
+    peak = int(np.argmax(stress))
+    before = int(np.nonzero(stress[:peak + 1] < level * stress[peak])[0][-1]) if (stress[:peak] < level * stress[peak]).any() else 0
+    fallen = np.nonzero(stress[peak:] <= level * stress[peak])[0]
+    after = peak + int(fallen[0]) if fallen.size else len(stress) - 1
+    time, width = series["time"].to_numpy(), series["width_y"].to_numpy()
+    d_axial = 2.0 * v_platen * (time[after] - time[before]) / length_m
+    d_lateral = (width[after] - width[before]) / width[0]
+    ratio = (d_lateral - d_axial) / (d_lateral + d_axial)
+    return math.degrees(math.asin(ratio)) if abs(ratio) <= 1.0 else math.nan
+
+
+def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
+    """Platen tests of the H5 packs (spec law) with the sides held at a confining stress sigma_1: each
+    run's peak sigma_2, post-peak dilatancy and fault directions (lineation); per sigma_1 the pack's
+    tangent friction angle phi_t from the mean envelope (a quadratic in sigma_1) and the shear-band angles
+    that theory gives from it: Coulomb 45 - phi_t/2, Arthur 45 - (phi_t + psi)/4, Roscoe 45 - psi/2."""
+    cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
+    ks_over_kn, weibull, bending = LOADING_LAWS[ENVELOPE_LAW]
+    rows, maps, cpu = [], {}, 0.0
+    for seed in LOADING_SEEDS:
+        p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
+        m = 2 * SPACING_M
+        joint_xy = pack.joint_points_m(p)
+        inside = ((joint_xy[:, 0] > m) & (joint_xy[:, 0] < p.width_m - m) & (joint_xy[:, 1] > m)
+                  & (joint_xy[:, 1] < p.height_m - m))
+        for sigma_1 in ENVELOPE_SIGMA_1_PA:
+            out = WORK / "envelope" / f"sigma1_{sigma_1:g}_seed{seed}"
+            if not (out / "breaks.txt").exists():
+                confinement.run_platens(p, {**_loading_variables(cfg, ks_over_kn, weibull, bending, seed),
+                                            "v_platen": V_PLATEN, "sigma_lateral": sigma_1}, out)
+            cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
+            series = pd.read_csv(out / "series.txt", sep=" ")
+            breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
+            null = cracks.lineation_null(joint_xy[inside], len(breaks), SPACING_M, np.random.default_rng(seed))
+            modes = cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside],
+                                                            SPACING_M), null)
+            rows.append({"sigma_1_Pa": sigma_1, "seed": seed, "n_interior_breaks": len(breaks),
+                         "sigma_2_peak_Pa": float(-series["sigma_2"].min()),
+                         "dilatancy_deg": dilatancy_angle_deg(series, p.width_m - 2 * SPACING_M, V_PLATEN), **modes})
+            if seed == LOADING_SEEDS[0]:
+                maps[sigma_1] = (breaks, p)
+    runs = pd.DataFrame(rows)
+    # mean envelope sigma_2(sigma_1), quadratic: its slope N = tan^2(45 + phi_t / 2)
+    coeff = np.polyfit(runs["sigma_1_Pa"], runs["sigma_2_peak_Pa"], 2)
+    slope = np.polyval(np.polyder(coeff), np.asarray(ENVELOPE_SIGMA_1_PA))
+    # a slope at or below 1 is no Coulomb envelope (phi_t <= 0): no angle is given there
+    phi_t = np.where(slope > 1.0, np.degrees(np.arcsin(np.clip((slope - 1.0) / (slope + 1.0), 0.0, 1.0))), np.nan)
+    by = runs.groupby("sigma_1_Pa")
+    angle = by.apply(lambda g: float(np.median(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]))),
+                     include_groups=False)
+    q25 = by.apply(lambda g: float(np.percentile(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]), 25)),
+                   include_groups=False)
+    q75 = by.apply(lambda g: float(np.percentile(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]), 75)),
+                   include_groups=False)
+    psi = by["dilatancy_deg"].median().to_numpy()    # median skips the NaN of drifting blocks
+    levels = pd.DataFrame({
+        "sigma_1_Pa": ENVELOPE_SIGMA_1_PA, "sigma_2_peak_mean_Pa": by["sigma_2_peak_Pa"].mean().to_numpy(),
+        "envelope_slope": slope, "friction_angle_deg": phi_t, "pack_friction": np.tan(np.radians(phi_t)),
+        "dilatancy_deg": psi, "coulomb_deg": 45.0 - phi_t / 2, "arthur_deg": 45.0 - (phi_t + psi) / 4,
+        "roscoe_deg": 45.0 - psi / 2, "fault_median_abs_deg": angle.to_numpy(), "fault_q25_deg": q25.to_numpy(),
+        "fault_q75_deg": q75.to_numpy(), "two_sets": by["lineation_two_sets"].sum().to_numpy(),
+        "n_runs": by.size().to_numpy()})
+    return runs, levels, maps, cpu
+
+
+def envelope_figure(runs: pd.DataFrame, levels: pd.DataFrame, maps: dict, path: Path) -> None:
+    fig, axes = plt.subplots(1, 4, figsize=(17, 4.2), gridspec_kw={"width_ratios": [1, 1, 1.1, 1.1]})
+    a = axes[0]
+    for seed, g in runs.groupby("seed"):
+        a.plot(g["sigma_1_Pa"] / 1e3, g["sigma_2_peak_Pa"] / 1e3, "o", ms=4, label=f"pack {seed}")
+    s1 = np.linspace(0, levels["sigma_1_Pa"].max(), 50)
+    coeff = np.polyfit(runs["sigma_1_Pa"], runs["sigma_2_peak_Pa"], 2)
+    a.plot(s1 / 1e3, np.polyval(coeff, s1) / 1e3, "k-", lw=1, label="quadratic envelope")
+    n_joint = math.tan(math.radians(45 + math.degrees(math.atan(0.6)) / 2)) ** 2
+    ucs = levels["sigma_2_peak_mean_Pa"].iloc[0]
+    a.plot(s1 / 1e3, (ucs + n_joint * s1) / 1e3, "k:", lw=1, label=f"Coulomb, joint mu 0.6 (slope {n_joint:.2f})")
+    a.set_xlabel("confining stress sigma_1 [kPa]")
+    a.set_ylabel("peak platen stress sigma_2 [kPa]")
+    a.set_title("the pack's strength envelope", fontsize=9)
+    a.legend(fontsize=7)
+    b = axes[1]
+    x = levels["sigma_1_Pa"] / 1e3
+    for seed, g in runs.groupby("seed"):
+        b.plot(g["sigma_1_Pa"] / 1e3, g["lineation_pos_deg"].abs(), "o", ms=3.5, color="0.5")
+        b.plot(g["sigma_1_Pa"] / 1e3, g["lineation_neg_deg"].abs(), "o", ms=3.5, color="0.5")
+    b.plot(x, levels["fault_median_abs_deg"], "ks-", label="faults (lineation), median")
+    b.plot(x, levels["coulomb_deg"], "-", color="tab:blue", label="Coulomb 45 - phi_t/2")
+    b.plot(x, levels["arthur_deg"], "-", color="tab:green", label="Arthur 45 - (phi_t + psi)/4")
+    b.plot(x, levels["roscoe_deg"], "-", color="tab:red", label="Roscoe 45 - psi/2")
+    b.axhline(THETA, color="k", ls="--", lw=0.8, label=f"theta of the joint's mu ({THETA:.1f})")
+    b.set_ylim(0, 92)
+    b.set_xlabel("confining stress sigma_1 [kPa]")
+    b.set_ylabel("|fault direction| from the compressed axis [deg]")
+    b.set_title("fault angles against shear-band theory", fontsize=9)
+    b.legend(fontsize=6)
+    for ax, sigma_1 in zip(axes[2:], (levels["sigma_1_Pa"].iloc[0], levels["sigma_1_Pa"].iloc[-1])):
+        breaks, p = maps[sigma_1]
+        ax.scatter(p.x_m / 1e3, p.y_m / 1e3, s=1.5, c="0.8")
+        ax.scatter(breaks["x"] / 1e3, breaks["y"] / 1e3, s=4, c=breaks["time"], cmap="viridis")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [km] (compressed)")
+        ax.set_title(f"sigma_1 = {sigma_1 / 1e3:g} kPa, pack {LOADING_SEEDS[0]} (colour: time of break)", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def loading_figure(maps: dict, profiles: dict, path: Path) -> None:
@@ -251,11 +376,12 @@ def loading_figure(maps: dict, profiles: dict, path: Path) -> None:
         ax.set_aspect("equal")
         ax.set_title(f"{control}, {law}, seed {LOADING_SEEDS[0]} (colour: time of break)", fontsize=8)
         ax.set_xlabel("x [km] (compressed)")
+    colours = dict(zip(LOADING_LAWS, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
     for ax, control in zip(axes[:, 2], ("platens", "tractions")):
         for (c, law, seed), (profile, null) in profiles.items():
             if c == control:
-                ax.plot(profile["angle_deg"], profile["contrast"] / null, lw=1,
-                                ls="-" if law == next(iter(LOADING_LAWS)) else ":")
+                ax.plot(profile["angle_deg"], profile["contrast"] / null, lw=0.9, color=colours[law],
+                        label=law if seed == LOADING_SEEDS[0] else None)
         ax.axhline(1.0, color="k", lw=0.8)
         for sign in (-1, 1):
             ax.axvline(sign * THETA, color="k", ls="--", lw=0.8)
@@ -263,8 +389,8 @@ def loading_figure(maps: dict, profiles: dict, path: Path) -> None:
         ax.set_xlabel("direction from the compressed axis [deg]")
         ax.set_ylabel("lineation / random-draw level")
         n_runs = sum(c == control for c, _, _ in profiles)
-        ax.set_title(f"{control}: {n_runs} runs (solid: {next(iter(LOADING_LAWS))}, dotted: the other law)",
-                     fontsize=8)
+        ax.set_title(f"{control}: {n_runs} runs", fontsize=8)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -315,12 +441,16 @@ def main() -> dict:
     law, weakest = joint_law()
     wind_table, early, cpu = wind()
     loading_table, (maps, profiles), loading_cpu = loading()
-    for name, table in (("measurement", meas), ("joints", law), ("wind", wind_table), ("loading", loading_table)):
+    envelope_runs, envelope_levels, envelope_maps, envelope_cpu = envelope()
+    for name, table in (("measurement", meas), ("joints", law), ("wind", wind_table), ("loading", loading_table),
+                        ("envelope_runs", envelope_runs), ("envelope", envelope_levels)):
         table.to_csv(HERE / f"diagnosis_{name}.csv", index=False)
     figure(example, weakest, early, HERE / "diagnosis.png")
     loading_figure(maps, profiles, HERE / "diagnosis_loading.png")
-    return {"measurement": meas, "joints": law, "wind": wind_table, "wind_lammps_s": cpu, "loading": loading_table,
-            "loading_lammps_s": loading_cpu}
+    envelope_figure(envelope_runs, envelope_levels, envelope_maps, HERE / "diagnosis_envelope.png")
+    return {"envelope_runs": envelope_runs, "envelope": envelope_levels, "envelope_lammps_s": envelope_cpu,
+            "measurement": meas, "joints": law, "wind": wind_table, "wind_lammps_s": cpu, "loading": loading_table,
+            "loading_lammps_s": loading_cpu[0.0], "bending_lammps_s": sum(loading_cpu.values()) - loading_cpu[0.0]}
 
 
 if __name__ == "__main__":

@@ -230,7 +230,8 @@ def diagnosis_section(diag: dict) -> list[str]:
 
 def loading_section(diag: dict) -> list[str]:
     """H5 of section 4: the faults seen by the lineation of the whole break pattern."""
-    load, wind = diag["loading"], diag["wind"]
+    everything, wind = diag["loading"], diag["wind"]
+    load = everything[everything["bending"] == 0.0]    # the joint band's bending is H6's
 
     def angles(rows):
         return np.abs(np.concatenate([rows["lineation_pos_deg"], rows["lineation_neg_deg"]]))
@@ -272,6 +273,82 @@ def loading_section(diag: dict) -> list[str]:
                                "lineation_two_sets", "line_mode_pos_deg", "line_mode_neg_deg"]),
         "",
         "![loading](diagnosis_loading.png)",
+        "",
+        *bending_section(everything, angles, diag["bending_lammps_s"]),
+        *envelope_section(diag),
+    ]
+
+
+def bending_section(load: pd.DataFrame, angles, lammps_s: float) -> list[str]:
+    """H6 of section 4: the joint band's bending stiffness (bond_style floe/joint ... bending F)."""
+    rows = []
+    for (control, law), g in load.groupby(["control", "law"], sort=False):
+        a = angles(g)
+        rows.append({"control": control, "law": law, "runs": len(g), "both_sets": int(g["lineation_two_sets"].sum()),
+                     "median_abs_deg": np.median(a), "q25_deg": np.percentile(a, 25), "q75_deg": np.percentile(a, 75)})
+    table = pd.DataFrame(rows)
+    with_bending = table[table["law"].str.endswith("bending")]
+    without = table[~table["law"].str.endswith("bending")]
+    steeper = with_bending["median_abs_deg"].median() > without["median_abs_deg"].median()
+    return [
+        "**H6, the joints roll freely** (" + ("rejected: bending makes the faults steeper" if steeper else
+                                               "bending brings the faults nearer theta: see the table") + "). "
+        "Two discs joined at one point can roll on each other without straining the joint, which floes frozen "
+        "along an edge of length L cannot; in bonded-particle models that freedom lowers the assembly's "
+        "friction, which would steepen its faults. `bond_style floe/joint ... bending F` gives the joint band "
+        "the bending stiffness of a beam of width L, k_b = F k_n h L^3 / 12, and fails it on its edge stress "
+        "(`tests/test_granularisation_joints.py`: the moment and the edge-stress break against their closed "
+        f"forms). The H5 packs and controls with F = 1 ({lammps_s:.0f} s of LAMMPS; median |angle| of both sets "
+        "over the runs):",
+        "",
+        *markdown_table(table, ["control", "law", "runs", "both_sets", "median_abs_deg", "q25_deg", "q75_deg"]),
+        "",
+        f"With bending the faults lie {with_bending['median_abs_deg'].median():.0f} deg from the compressed axis "
+        f"(median of the rows) against {without['median_abs_deg'].median():.0f} deg without, so free rolling is not "
+        "what keeps them off theta (the bending runs also break more joints: the edge stress adds to the "
+        "tension). The experiment keeps F = 0 (config `joints.bending_factor`).",
+        "",
+    ]
+
+
+def envelope_section(diag: dict) -> list[str]:
+    """H7 of section 4: the pack's own strength envelope and shear-band theory."""
+    runs, levels = diag["envelope_runs"], diag["envelope"]
+    first = levels.iloc[0]
+    return [
+        "**H7, the pack's own friction and dilatancy** (open: the faults sit at or above the Roscoe end of "
+        "the shear-band range). Theta comes from the friction of the material that faults; for a pack that is "
+        "the friction of its strength envelope, which need not be the joint's mu. The H5 packs (spec law) "
+        "shortened by the platens with their sides held at a confining stress sigma_1 "
+        f"({', '.join(f'{v / 1e3:g}' for v in levels['sigma_1_Pa'])} kPa, ramped in over 2000 s, "
+        "`lateral_confinement.lmp`), "
+        f"{len(runs)} runs, {diag['envelope_lammps_s']:.0f} s of LAMMPS: the peak platen stress sigma_2, the "
+        "dilatancy psi through the peak (the side strips' widening against the platens' shortening, from 0.8 "
+        "of the peak before it to 0.8 after it; none where the blocks drift apart faster than the formula "
+        "allows) and the faults (lineation, as H5). A quadratic through the peaks is the envelope; its slope "
+        "N = tan^2(45 + phi_t / 2) gives the tangent friction angle phi_t at each sigma_1, and shear-band "
+        "theory gives the band's angle from the compressed axis between Coulomb's 45 - phi_t / 2 and Roscoe's "
+        "45 - psi / 2, with Arthur's 45 - (phi_t + psi) / 4 between them (Vermeer 1990, Geotechnique 40: the "
+        "coarser the grains against the specimen, the nearer Roscoe).",
+        "",
+        *markdown_table(levels, ["sigma_1_Pa", "sigma_2_peak_mean_Pa", "envelope_slope", "friction_angle_deg",
+                                 "pack_friction", "dilatancy_deg", "coulomb_deg", "arthur_deg", "roscoe_deg",
+                                 "fault_median_abs_deg", "fault_q25_deg", "fault_q75_deg", "two_sets", "n_runs"]),
+        "",
+        f"Unconfined, the pack's own friction is {first['pack_friction']:.2f} (phi_t {first['friction_angle_deg']:.1f} "
+        f"deg), close to the joint's 0.6 (31.0 deg): a pack weaker in friction than its joints does not explain "
+        f"the steep faults. Its Coulomb angle is {first['coulomb_deg']:.1f} deg, and with the dilatancy "
+        f"it shows through the peak (psi {first['dilatancy_deg']:.0f} deg) the band may lie up to Roscoe's "
+        f"{first['roscoe_deg']:.1f} deg; the faults lie at {first['fault_median_abs_deg']:.0f} deg (quartiles "
+        f"{first['fault_q25_deg']:.1f}-{first['fault_q75_deg']:.1f}), at or above the Roscoe end, where Vermeer's "
+        f"analysis puts a coarse material (this pack is {diagnose.LOADING_SIZE_M[1] / diagnose.SPACING_M:.0f} floes "
+        "across). With confinement the envelope "
+        "flattens (the joints' tensile tip no longer sets the strength), phi_t falls, and the faults turn "
+        "towards the perpendicular of the load, in the direction the theory turns but further: at 5-10 kPa "
+        "they are compaction bands (breaks across the load near a platen, last panel), where the envelope's "
+        "slope drops towards 1 (blank theory columns: a slope at or below 1 is no Coulomb envelope).",
+        "",
+        "![envelope](diagnosis_envelope.png)",
         "",
     ]
 
@@ -408,9 +485,11 @@ def main() -> None:
         "them. Section 3 restarts from the final state instead (intact joints relaxed); a refreezing rate "
         "rather than a fraction is not done.",
         "- The DEM fabric-stress relation against the EAP closure (sigma_r, sigma_s).",
-        "- A pack in which conjugate faults form: joints that share their load evenly (load spread well below "
-        "1 at one orientation, section 4) without a lattice's directions, and k_s = k_n (or a joint law whose "
-        "first failures lie at +-theta).",
+        "- A pack whose faults lie at +-theta. Section 4 rules out the measurement (H1), the loading (H4, H5), "
+        "free rolling at the joints (H6) and a pack weaker in friction than its joints (H7); the faults lie at or "
+        "above the Roscoe end of the shear-band range that the pack's own friction and dilatancy give, and the "
+        "disc network shares its load unevenly (H3). Floes as polygons frozen along shared edges (no point "
+        "joints, a load path through edges) are the candidate not yet built.",
     ]
     write_markdown(HERE, lines)
 
