@@ -256,7 +256,7 @@ void BondFloeJoint::compute(int eflag, int vflag)
 
     // failure: the Coulomb envelope with its tension tip, and the compressive cap, on the
     // joint's edges (bending opens one edge and closes the other by (L/2) |bend|)
-    const double s_bend = (bending > 0.0) ? k_n[type] * 0.5 * length * std::fabs(bend) : 0.0;    // Pa
+    const double s_bend = bending * k_n[type] * 0.5 * length * std::fabs(bend);    // Pa: M (L/2) / I, I = h L^3 / 12
     int mode = 0;
     if (sn - s_bend <= -s * sigma_c[type]) mode = 2;
     else if (std::fabs(tau) >= mu[type] * (s * sigma_t[type] - sn - s_bend)) {

@@ -163,20 +163,26 @@ def test_bending_joint_resists_relative_rotation(tmp_path):
     assert_allclose(tq2, slip * a * math.cos(phi) - k_b * phi, rtol=1e-6)
 
 
-def test_bending_joint_breaks_on_its_edge_stress(tmp_path):
-    """Bending opens the joint's edge by (L/2) phi: the spun floe breaks the joint where
-    k_s a sin(phi) = mu (sigma_t - k_n (L/2) phi), earlier than without bending."""
+@pytest.mark.parametrize("bending", [1.0, 0.5])
+def test_bending_joint_breaks_on_its_edge_stress(tmp_path, bending):
+    """Bending opens the joint's edge by F (L/2) phi in stress units of k_n (the moment's stress
+    M (L/2) / I): the spun floe breaks the joint where k_s a sin(phi) = mu (sigma_t - F k_n (L/2) phi),
+    earlier than without bending."""
     from scipy.optimize import brentq
 
     a, half_length = R0 / 2, L_FACTOR * R
-    phi_c = brentq(lambda p: K_S * a * math.sin(p) - MU * (SIGMA_T - K_N * half_length * p), 0.0, 1.0)
+    phi_c = brentq(lambda p: K_S * a * math.sin(p) - MU * (SIGMA_T - bending * K_N * half_length * p), 0.0, 1.0)
     phi_free = math.asin(MU * SIGMA_T / K_S / a)
-    assert phi_c < 0.6 * phi_free    # the edge stress matters at this size
+    assert phi_c < 0.75 * phi_free    # the edge stress matters at this size
     omega = REL_STEP * phi_c / DT
-    _spin_floe_2(tmp_path, omega, int(1.5 / REL_STEP), 1.0)
+    _spin_floe_2(tmp_path, omega, int(1.5 / REL_STEP), bending)
     rec = read_breaks(tmp_path / "breaks.txt").iloc[0]
     assert_allclose(rec["step"] * DT * omega, phi_c, rtol=1e-3)
     assert rec["mode"] == 4    # no opening at the centre: shear, closing side of the record
+    # the energy it held: slip and bending, (k_s delta_s^2 h L + k_b phi^2) / 2
+    phi = rec["step"] * DT * omega
+    k_b = bending * K_N * H * (2 * half_length) ** 3 / 12.0
+    assert_allclose(rec["energy_J"], 0.5 * AREA * K_S * (a * math.sin(phi)) ** 2 + 0.5 * k_b * phi ** 2, rtol=1e-6)
 
 
 def test_bending_factor_must_not_be_negative(tmp_path):
