@@ -239,6 +239,8 @@ def loading() -> tuple[pd.DataFrame, dict, dict]:
 # The pack's own strength envelope (hypothesis 7): platen tests at constant confining stress.
 ENVELOPE_SIGMA_1_PA = (0.0, 1000.0, 2500.0, 5000.0, 10000.0)
 ENVELOPE_LAW = "spec k_s, Weibull 4"
+STRIP_M = SPACING_M      # the platens' and side strips' width
+T_CONFINE_S = 2000.0     # the confining stress is ramped in over this time
 
 
 def _loading_variables(cfg: dict, ks_over_kn: float, weibull: float, bending: float, seed: int) -> dict:
@@ -248,24 +250,34 @@ def _loading_variables(cfg: dict, ks_over_kn: float, weibull: float, bending: fl
             "joint_sigma_t": j["tensile_strength_Pa"], "joint_sigma_c": j["compressive_strength_Pa"],
             "joint_mu": j["friction"], "joint_zeta": j["damping_ratio"], "joint_weibull_m": weibull,
             "joint_bending": bending, "joint_seed": seed,
-            "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": T_LOADING_S, "n_series": 200}
+            "stiffness_scale": 2.0e-3, "dt": 2.0, "t_ramp": T_LOADING_S, "n_series": 200, "strip_m": STRIP_M}
 
 
-def dilatancy_angle_deg(series: pd.DataFrame, length_m: float, v_platen: float, level: float = 0.8) -> float:
+def dilatancy_angle_deg(series: pd.DataFrame, length_m: float, v_platen: float, level: float = 0.8,
+                        t_start_s: float = T_CONFINE_S) -> float:
     """The pack's dilatancy angle through its peak (2d), sin psi = (d eps_l - d eps_a) / (d eps_l + d eps_a),
-    over the loading from ``level`` of the peak stress before it to ``level`` after it (or the end);
-    eps_a the shortening between the platens (2 v t / length), eps_l the widening of the side strips.
-    NaN where the widening outruns the shortening by more than the formula allows (blocks drifting apart)."""
+    over the loading from ``level`` of the peak stress before it (not before ``t_start_s``, the end of
+    the confinement's ramp) to ``level`` after it (or the end); eps_a the shortening between the
+    platens (2 v t / length), eps_l the widening of the side strips. Sides that close by more than the
+    volume change a shear allows (ratio below -1, or sides closing faster than the platens) give -90 deg."""
+    time, width = series["time"].to_numpy(), series["width_y"].to_numpy()
     stress = -series["sigma_2"].to_numpy()
     peak = int(np.argmax(stress))
-    before = int(np.nonzero(stress[:peak + 1] < level * stress[peak])[0][-1]) if (stress[:peak] < level * stress[peak]).any() else 0
+    below = np.nonzero((stress[:peak + 1] < level * stress[peak]) & (time[:peak + 1] >= t_start_s))[0]
+    before = int(below[-1]) if below.size else int(np.searchsorted(time, t_start_s))
     fallen = np.nonzero(stress[peak:] <= level * stress[peak])[0]
     after = peak + int(fallen[0]) if fallen.size else len(stress) - 1
-    time, width = series["time"].to_numpy(), series["width_y"].to_numpy()
     d_axial = 2.0 * v_platen * (time[after] - time[before]) / length_m
     d_lateral = (width[after] - width[before]) / width[0]
-    ratio = (d_lateral - d_axial) / (d_lateral + d_axial)
-    return math.degrees(math.asin(ratio)) if abs(ratio) <= 1.0 else math.nan
+    if d_lateral + d_axial <= 0.0:    # the sides close at least as fast as the platens: compaction
+        return -90.0
+    return math.degrees(math.asin(max(-1.0, (d_lateral - d_axial) / (d_lateral + d_axial))))
+
+
+def _friction_angle_deg(slope):
+    """phi from the principal-stress envelope's slope N = tan^2(45 + phi/2); NaN below N = 1."""
+    slope = np.asarray(slope, dtype=float)
+    return np.where(slope >= 1.0, np.degrees(np.arcsin(np.clip((slope - 1.0) / (slope + 1.0), 0.0, 1.0))), np.nan)
 
 
 def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
@@ -286,7 +298,8 @@ def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
             out = WORK / "envelope" / f"sigma1_{sigma_1:g}_seed{seed}"
             if not (out / "breaks.txt").exists():
                 confinement.run_platens(p, {**_loading_variables(cfg, ks_over_kn, weibull, bending, seed),
-                                            "v_platen": V_PLATEN, "sigma_lateral": sigma_1}, out)
+                                            "v_platen": V_PLATEN, "sigma_lateral": sigma_1,
+                                            "t_confine": T_CONFINE_S}, out)
             cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
             series = pd.read_csv(out / "series.txt", sep=" ")
             breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
@@ -295,41 +308,49 @@ def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
                                                             SPACING_M), null)
             rows.append({"sigma_1_Pa": sigma_1, "seed": seed, "n_interior_breaks": len(breaks),
                          "sigma_2_peak_Pa": float(-series["sigma_2"].min()),
-                         "dilatancy_deg": dilatancy_angle_deg(series, p.width_m - 2 * SPACING_M, V_PLATEN), **modes})
+                         "dilatancy_deg": dilatancy_angle_deg(series, p.width_m - 2 * STRIP_M, V_PLATEN),
+                         **{f"fraction_{name}": float(np.mean(breaks["mode"] == code))
+                            for code, name in joints.MODES.items()}, **modes})
             if seed == LOADING_SEEDS[0]:
                 maps[sigma_1] = (breaks, p)
     runs = pd.DataFrame(rows)
-    # mean envelope sigma_2(sigma_1), quadratic: its slope N = tan^2(45 + phi_t / 2)
-    coeff = np.polyfit(runs["sigma_1_Pa"], runs["sigma_2_peak_Pa"], 2)
-    slope = np.polyval(np.polyder(coeff), np.asarray(ENVELOPE_SIGMA_1_PA))
-    # a slope at or below 1 is no Coulomb envelope (phi_t <= 0): no angle is given there
-    phi_t = np.where(slope > 1.0, np.degrees(np.arcsin(np.clip((slope - 1.0) / (slope + 1.0), 0.0, 1.0))), np.nan)
+    sigma_1 = np.asarray(ENVELOPE_SIGMA_1_PA)
     by = runs.groupby("sigma_1_Pa")
-    angle = by.apply(lambda g: float(np.median(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]))),
-                     include_groups=False)
-    q25 = by.apply(lambda g: float(np.percentile(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]), 25)),
-                   include_groups=False)
-    q75 = by.apply(lambda g: float(np.percentile(np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]]), 75)),
-                   include_groups=False)
-    psi = by["dilatancy_deg"].median().to_numpy()    # median skips the NaN of drifting blocks
+    mean_peak = by["sigma_2_peak_Pa"].mean().to_numpy()
+    # the envelope's local slope N = d sigma_2 / d sigma_1 (neighbouring levels' secants), of the mean
+    # peaks and pack by pack
+    slope = np.gradient(mean_peak, sigma_1, edge_order=1)
+    per_pack = np.array([np.gradient(g.sort_values("sigma_1_Pa")["sigma_2_peak_Pa"].to_numpy(), sigma_1, edge_order=1)
+                         for _, g in runs.groupby("seed")])
+    phi_t = _friction_angle_deg(slope)
+    phi_packs = _friction_angle_deg(per_pack)
+
+    def fault_abs(g):
+        return np.abs(np.r_[g["lineation_pos_deg"], g["lineation_neg_deg"]])
+
+    psi = by["dilatancy_deg"].median().to_numpy()
     levels = pd.DataFrame({
-        "sigma_1_Pa": ENVELOPE_SIGMA_1_PA, "sigma_2_peak_mean_Pa": by["sigma_2_peak_Pa"].mean().to_numpy(),
-        "envelope_slope": slope, "friction_angle_deg": phi_t, "pack_friction": np.tan(np.radians(phi_t)),
+        "sigma_1_Pa": sigma_1, "sigma_2_peak_mean_Pa": mean_peak, "envelope_slope": slope,
+        "friction_angle_deg": phi_t, "friction_angle_packs_min_deg": np.nanmin(phi_packs, axis=0),
+        "friction_angle_packs_max_deg": np.nanmax(phi_packs, axis=0), "pack_friction": np.tan(np.radians(phi_t)),
         "dilatancy_deg": psi, "coulomb_deg": 45.0 - phi_t / 2, "arthur_deg": 45.0 - (phi_t + psi) / 4,
-        "roscoe_deg": 45.0 - psi / 2, "fault_median_abs_deg": angle.to_numpy(), "fault_q25_deg": q25.to_numpy(),
-        "fault_q75_deg": q75.to_numpy(), "two_sets": by["lineation_two_sets"].sum().to_numpy(),
-        "n_runs": by.size().to_numpy()})
+        "roscoe_deg": 45.0 - psi / 2,
+        "fault_median_abs_deg": [float(np.median(fault_abs(g))) for _, g in by],
+        "fault_q25_deg": [float(np.percentile(fault_abs(g), 25)) for _, g in by],
+        "fault_q75_deg": [float(np.percentile(fault_abs(g), 75)) for _, g in by],
+        "faults_within_15_of_90": [int(np.sum(fault_abs(g) >= 75.0)) for _, g in by],
+        "two_sets": by["lineation_two_sets"].sum().to_numpy(), "n_runs": by.size().to_numpy(),
+        **{f"fraction_{name}": by[f"fraction_{name}"].mean().to_numpy() for name in joints.MODES.values()}})
     return runs, levels, maps, cpu
 
 
 def envelope_figure(runs: pd.DataFrame, levels: pd.DataFrame, maps: dict, path: Path) -> None:
-    fig, axes = plt.subplots(1, 4, figsize=(17, 4.2), gridspec_kw={"width_ratios": [1, 1, 1.1, 1.1]})
+    fig, axes = plt.subplots(1, 5, figsize=(21, 4.2), gridspec_kw={"width_ratios": [1, 1, 1.05, 1.05, 1.25]})
     a = axes[0]
     for seed, g in runs.groupby("seed"):
-        a.plot(g["sigma_1_Pa"] / 1e3, g["sigma_2_peak_Pa"] / 1e3, "o", ms=4, label=f"pack {seed}")
+        a.plot(g["sigma_1_Pa"] / 1e3, g["sigma_2_peak_Pa"] / 1e3, "o-", ms=4, lw=0.6, label=f"pack {seed}")
+    a.plot(levels["sigma_1_Pa"] / 1e3, levels["sigma_2_peak_mean_Pa"] / 1e3, "ks-", lw=1.2, label="mean")
     s1 = np.linspace(0, levels["sigma_1_Pa"].max(), 50)
-    coeff = np.polyfit(runs["sigma_1_Pa"], runs["sigma_2_peak_Pa"], 2)
-    a.plot(s1 / 1e3, np.polyval(coeff, s1) / 1e3, "k-", lw=1, label="quadratic envelope")
     n_joint = math.tan(math.radians(45 + math.degrees(math.atan(0.6)) / 2)) ** 2
     ucs = levels["sigma_2_peak_mean_Pa"].iloc[0]
     a.plot(s1 / 1e3, (ucs + n_joint * s1) / 1e3, "k:", lw=1, label=f"Coulomb, joint mu 0.6 (slope {n_joint:.2f})")
@@ -339,9 +360,10 @@ def envelope_figure(runs: pd.DataFrame, levels: pd.DataFrame, maps: dict, path: 
     a.legend(fontsize=7)
     b = axes[1]
     x = levels["sigma_1_Pa"] / 1e3
-    for seed, g in runs.groupby("seed"):
-        b.plot(g["sigma_1_Pa"] / 1e3, g["lineation_pos_deg"].abs(), "o", ms=3.5, color="0.5")
-        b.plot(g["sigma_1_Pa"] / 1e3, g["lineation_neg_deg"].abs(), "o", ms=3.5, color="0.5")
+    for i, (seed, g) in enumerate(runs.groupby("seed")):
+        for col in ("lineation_pos_deg", "lineation_neg_deg"):
+            b.plot(g["sigma_1_Pa"] / 1e3, g[col].abs(), "o", ms=3.5, color="0.6",
+                   label="each run's two fault sets" if i == 0 and col == "lineation_pos_deg" else None)
     b.plot(x, levels["fault_median_abs_deg"], "ks-", label="faults (lineation), median")
     b.plot(x, levels["coulomb_deg"], "-", color="tab:blue", label="Coulomb 45 - phi_t/2")
     b.plot(x, levels["arthur_deg"], "-", color="tab:green", label="Arthur 45 - (phi_t + psi)/4")
@@ -350,15 +372,20 @@ def envelope_figure(runs: pd.DataFrame, levels: pd.DataFrame, maps: dict, path: 
     b.set_ylim(0, 92)
     b.set_xlabel("confining stress sigma_1 [kPa]")
     b.set_ylabel("|fault direction| from the compressed axis [deg]")
-    b.set_title("fault angles against shear-band theory", fontsize=9)
+    b.set_title("fault angles against shear-band theory (median psi, phi_t of the mean)", fontsize=8)
     b.legend(fontsize=6)
-    for ax, sigma_1 in zip(axes[2:], (levels["sigma_1_Pa"].iloc[0], levels["sigma_1_Pa"].iloc[-1])):
+    shown = (levels["sigma_1_Pa"].iloc[0], 5000.0, levels["sigma_1_Pa"].iloc[-1])
+    for k, (ax, sigma_1) in enumerate(zip(axes[2:], shown)):
         breaks, p = maps[sigma_1]
         ax.scatter(p.x_m / 1e3, p.y_m / 1e3, s=1.5, c="0.8")
-        ax.scatter(breaks["x"] / 1e3, breaks["y"] / 1e3, s=4, c=breaks["time"], cmap="viridis")
+        points = ax.scatter(breaks["x"] / 1e3, breaks["y"] / 1e3, s=4, c=breaks["time"] / 1e3, cmap="viridis",
+                            vmin=0.0, vmax=T_LOADING_S / 1e3)    # one time scale for the three maps
         ax.set_aspect("equal")
         ax.set_xlabel("x [km] (compressed)")
-        ax.set_title(f"sigma_1 = {sigma_1 / 1e3:g} kPa, pack {LOADING_SEEDS[0]} (colour: time of break)", fontsize=8)
+        ax.set_ylabel("y [km]")
+        ax.set_title(f"sigma_1 = {sigma_1 / 1e3:g} kPa, pack {LOADING_SEEDS[0]}: interior breaks", fontsize=8)
+        if k == len(shown) - 1:
+            fig.colorbar(points, ax=ax, shrink=0.6, label="time of break [ks]")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -285,28 +285,37 @@ def bending_section(load: pd.DataFrame, angles, lammps_s: float) -> list[str]:
     for (control, law), g in load.groupby(["control", "law"], sort=False):
         a = angles(g)
         rows.append({"control": control, "law": law, "runs": len(g), "both_sets": int(g["lineation_two_sets"].sum()),
+                     "n_interior_breaks_mean": g["n_interior_breaks"].mean(),
                      "median_abs_deg": np.median(a), "q25_deg": np.percentile(a, 25), "q75_deg": np.percentile(a, 75)})
     table = pd.DataFrame(rows)
-    with_bending = table[table["law"].str.endswith("bending")]
-    without = table[~table["law"].str.endswith("bending")]
-    steeper = with_bending["median_abs_deg"].median() > without["median_abs_deg"].median()
+
+    def medians(control):
+        rows = load[load["control"] == control]
+        bent = rows["bending"] > 0.0
+        return np.median(angles(rows[bent])), np.median(angles(rows[~bent]))
+
+    platens, tractions = medians("platens"), medians("tractions")
+    n_runs = int(((load["control"] == "platens") & (load["bending"] > 0.0)).sum())
     return [
-        "**H6, the joints roll freely** (" + ("rejected: bending makes the faults steeper" if steeper else
-                                               "bending brings the faults nearer theta: see the table") + "). "
+        "**H6, the joints roll freely** (not supported: bending steepens the platen runs' faults and leaves the "
+        "traction runs' within their scatter). "
         "Two discs joined at one point can roll on each other without straining the joint, which floes frozen "
         "along an edge of length L cannot; in bonded-particle models that freedom lowers the assembly's "
         "friction, which would steepen its faults. `bond_style floe/joint ... bending F` gives the joint band "
         "the bending stiffness of a beam of width L, k_b = F k_n h L^3 / 12, and fails it on its edge stress "
-        "(`tests/test_granularisation_joints.py`: the moment and the edge-stress break against their closed "
-        f"forms). The H5 packs and controls with F = 1 ({lammps_s:.0f} s of LAMMPS; median |angle| of both sets "
-        "over the runs):",
+        "F k_n (L/2) |dphi| (`tests/test_granularisation_joints.py`: the moment, the break at F = 1 and 0.5 and "
+        f"the energy it held, against their closed forms). The H5 packs and controls with F = 1 ({lammps_s:.0f} s "
+        "of LAMMPS; median |angle| of both sets over the runs):",
         "",
-        *markdown_table(table, ["control", "law", "runs", "both_sets", "median_abs_deg", "q25_deg", "q75_deg"]),
+        *markdown_table(table, ["control", "law", "runs", "both_sets", "n_interior_breaks_mean", "median_abs_deg",
+                                "q25_deg", "q75_deg"]),
         "",
-        f"With bending the faults lie {with_bending['median_abs_deg'].median():.0f} deg from the compressed axis "
-        f"(median of the rows) against {without['median_abs_deg'].median():.0f} deg without, so free rolling is not "
-        "what keeps them off theta (the bending runs also break more joints: the edge stress adds to the "
-        "tension). The experiment keeps F = 0 (config `joints.bending_factor`).",
+        f"Pooled over both laws, the platen runs' faults lie {platens[0]:.1f} deg from the compressed axis with "
+        f"bending against {platens[1]:.1f} without, the traction runs' {tractions[0]:.1f} against "
+        f"{tractions[1]:.1f} ({n_runs} runs each, {2 * n_runs} angles): bending does not bring them nearer theta, and the "
+        "bending runs break more joints (the edge stress adds to the tension). Whether bending raises the "
+        "pack's friction was not measured (H7 is without it). The experiment keeps F = 0 (config "
+        "`joints.bending_factor`).",
         "",
     ]
 
@@ -314,39 +323,58 @@ def bending_section(load: pd.DataFrame, angles, lammps_s: float) -> list[str]:
 def envelope_section(diag: dict) -> list[str]:
     """H7 of section 4: the pack's own strength envelope and shear-band theory."""
     runs, levels = diag["envelope_runs"], diag["envelope"]
-    first = levels.iloc[0]
+    first, last = levels.iloc[0], levels.iloc[-1]
+    unconfined = runs[runs["sigma_1_Pa"] == first["sigma_1_Pa"]]
+    sets = np.abs(np.r_[unconfined["lineation_pos_deg"], unconfined["lineation_neg_deg"]])
+    confined = levels[levels["sigma_1_Pa"] >= 5000.0]
     return [
-        "**H7, the pack's own friction and dilatancy** (open: the faults sit at or above the Roscoe end of "
+        "**H7, the pack's own friction and dilatancy** (open: the faults lie near or above the Roscoe end of "
         "the shear-band range). Theta comes from the friction of the material that faults; for a pack that is "
         "the friction of its strength envelope, which need not be the joint's mu. The H5 packs (spec law) "
         "shortened by the platens with their sides held at a confining stress sigma_1 "
-        f"({', '.join(f'{v / 1e3:g}' for v in levels['sigma_1_Pa'])} kPa, ramped in over 2000 s, "
-        "`lateral_confinement.lmp`), "
-        f"{len(runs)} runs, {diag['envelope_lammps_s']:.0f} s of LAMMPS: the peak platen stress sigma_2, the "
-        "dilatancy psi through the peak (the side strips' widening against the platens' shortening, from 0.8 "
-        "of the peak before it to 0.8 after it; none where the blocks drift apart faster than the formula "
-        "allows) and the faults (lineation, as H5). A quadratic through the peaks is the envelope; its slope "
-        "N = tan^2(45 + phi_t / 2) gives the tangent friction angle phi_t at each sigma_1, and shear-band "
-        "theory gives the band's angle from the compressed axis between Coulomb's 45 - phi_t / 2 and Roscoe's "
-        "45 - psi / 2, with Arthur's 45 - (phi_t + psi) / 4 between them (Vermeer 1990, Geotechnique 40: the "
-        "coarser the grains against the specimen, the nearer Roscoe).",
+        f"({', '.join(f'{v / 1e3:g}' for v in levels['sigma_1_Pa'])} kPa, ramped in over "
+        f"{diagnose.T_CONFINE_S:g} s, `lateral_confinement.lmp`; `tests/test_granularisation_confinement.py` "
+        f"checks the side force against sigma_1 h L_x), {len(runs)} runs, {diag['envelope_lammps_s']:.0f} s of "
+        "LAMMPS: the peak platen stress sigma_2, the dilatancy psi through the peak (the side strips' widening "
+        "against the platens' shortening, from 0.8 of the peak before it, after the ramp, to 0.8 after it; "
+        "-90 where the sides close by more than a shear allows) and the faults (lineation, as H5). The "
+        "envelope's local slope N = d sigma_2 / d sigma_1 (secants of the neighbouring levels, of the mean "
+        "peaks; `friction_angle_packs_*`: pack by pack, those with N >= 1) gives the tangent friction angle "
+        "phi_t by N = tan^2(45 + phi_t / 2), and shear-band theory gives the band's angle from the compressed "
+        "axis between Coulomb's 45 - phi_t / 2 and Roscoe's 45 - psi / 2, with Arthur's 45 - (phi_t + psi) / 4 "
+        "between them (Vermeer 1990, Geotechnique 40: the coarser the grains against the specimen, the nearer "
+        "Roscoe). `fraction_*`: the failure modes of the interior breaks, mean over the packs.",
         "",
         *markdown_table(levels, ["sigma_1_Pa", "sigma_2_peak_mean_Pa", "envelope_slope", "friction_angle_deg",
-                                 "pack_friction", "dilatancy_deg", "coulomb_deg", "arthur_deg", "roscoe_deg",
-                                 "fault_median_abs_deg", "fault_q25_deg", "fault_q75_deg", "two_sets", "n_runs"]),
+                                 "friction_angle_packs_min_deg", "friction_angle_packs_max_deg", "pack_friction",
+                                 "dilatancy_deg", "coulomb_deg", "arthur_deg", "roscoe_deg",
+                                 "fault_median_abs_deg", "fault_q25_deg", "fault_q75_deg", "faults_within_15_of_90",
+                                 "two_sets", "n_runs"]),
+        "",
+        *markdown_table(levels, ["sigma_1_Pa", "fraction_tension", "fraction_shear_opening", "fraction_shear_closing",
+                                 "fraction_compression"]),
         "",
         f"Unconfined, the pack's own friction is {first['pack_friction']:.2f} (phi_t {first['friction_angle_deg']:.1f} "
-        f"deg), close to the joint's 0.6 (31.0 deg): a pack weaker in friction than its joints does not explain "
-        f"the steep faults. Its Coulomb angle is {first['coulomb_deg']:.1f} deg, and with the dilatancy "
-        f"it shows through the peak (psi {first['dilatancy_deg']:.0f} deg) the band may lie up to Roscoe's "
-        f"{first['roscoe_deg']:.1f} deg; the faults lie at {first['fault_median_abs_deg']:.0f} deg (quartiles "
-        f"{first['fault_q25_deg']:.1f}-{first['fault_q75_deg']:.1f}), at or above the Roscoe end, where Vermeer's "
-        f"analysis puts a coarse material (this pack is {diagnose.LOADING_SIZE_M[1] / diagnose.SPACING_M:.0f} floes "
-        "across). With confinement the envelope "
-        "flattens (the joints' tensile tip no longer sets the strength), phi_t falls, and the faults turn "
-        "towards the perpendicular of the load, in the direction the theory turns but further: at 5-10 kPa "
-        "they are compaction bands (breaks across the load near a platen, last panel), where the envelope's "
-        "slope drops towards 1 (blank theory columns: a slope at or below 1 is no Coulomb envelope).",
+        f"deg of the mean peaks, {first['friction_angle_packs_min_deg']:.0f}-{first['friction_angle_packs_max_deg']:.0f} "
+        f"pack by pack), against the joint's 0.6 (31.0 deg): its Coulomb angle, "
+        f"{first['coulomb_deg']:.1f} deg ({45 - first['friction_angle_packs_max_deg'] / 2:.0f}-"
+        f"{45 - first['friction_angle_packs_min_deg'] / 2:.0f} pack by pack), lies at or below the faults' lower "
+        "quartile, so a pack weaker in friction than its joints does not explain them. With the dilatancy it shows through the peak "
+        f"(psi {first['dilatancy_deg']:.0f} deg) the band may lie up to Roscoe's {first['roscoe_deg']:.1f} deg; the "
+        f"faults lie at {first['fault_median_abs_deg']:.0f} deg (quartiles {first['fault_q25_deg']:.1f}-"
+        f"{first['fault_q75_deg']:.1f}), {first['fault_median_abs_deg'] - first['roscoe_deg']:.0f} deg above Roscoe "
+        f"but within the scatter ({int(np.sum(sets <= first['roscoe_deg']))} of {len(sets)} sets at or below it), "
+        "near where Vermeer's analysis puts a coarse material (this pack is "
+        f"{diagnose.LOADING_SIZE_M[1] / diagnose.SPACING_M:.0f} floes across). With confinement the envelope "
+        "flattens, phi_t falls, tension breaks give way to shear with closing (table), and the faults turn "
+        "further from the load than the theory turns them, clearly above Roscoe at 1-5 kPa. At "
+        f"{', '.join(f'{v / 1e3:g}' for v in confined['sigma_1_Pa'])} kPa the pack compacts through its peak "
+        f"(psi {', '.join(f'{v:.0f}' for v in confined['dilatancy_deg'])} deg), "
+        f"{int(confined['faults_within_15_of_90'].sum())} of {2 * int(confined['n_runs'].sum())} sets lie within "
+        "15 deg of the perpendicular to the load and the breaks gather in a broad zone next to a platen (maps); "
+        "one pack keeps inclined sets at 43-48 deg. "
+        f"At {last['sigma_1_Pa'] / 1e3:g} kPa the mean envelope's slope is {last['envelope_slope']:.2f}: a "
+        "frictionless envelope, Coulomb's 45 deg.",
         "",
         "![envelope](diagnosis_envelope.png)",
         "",
@@ -485,9 +513,9 @@ def main() -> None:
         "them. Section 3 restarts from the final state instead (intact joints relaxed); a refreezing rate "
         "rather than a fraction is not done.",
         "- The DEM fabric-stress relation against the EAP closure (sigma_r, sigma_s).",
-        "- A pack whose faults lie at +-theta. Section 4 rules out the measurement (H1), the loading (H4, H5), "
-        "free rolling at the joints (H6) and a pack weaker in friction than its joints (H7); the faults lie at or "
-        "above the Roscoe end of the shear-band range that the pack's own friction and dilatancy give, and the "
+        "- A pack whose faults lie at +-theta. Section 4 finds no support for the measurement (H1), the loading "
+        "(H4, H5), free rolling at the joints (H6) or a pack weaker in friction than its joints (H7) as the "
+        "cause, on three packs each; the faults lie near or above the Roscoe end of the shear-band range that the pack's own friction and dilatancy give, and the "
         "disc network shares its load unevenly (H3). Floes as polygons frozen along shared edges (no point "
         "joints, a load path through edges) are the candidate not yet built.",
     ]
