@@ -47,11 +47,11 @@ def test_confining_stress_on_the_sides_strengthens_a_platen_test(tmp_path):
     assert peaks[4000.0] > peaks[0.0] + 4000.0    # a friction angle above zero: slope N > 1
     confined = series[4000.0].set_index("time")["width_y"]
     assert confined.loc[2000.0] < confined.loc[0.0]
-    # the side strips share sigma_1 h L_x, pushed towards each other
+    # the side strips share sigma_1 h L, L the length between the platens, pushed towards each other
     line = next(t for t in (tmp_path / "sigma1_4000" / "log.lammps").read_text().splitlines()
                 if t.startswith("side traction at the end:"))
     bottom, top = (float(w) for w in re.findall(r"(-?[0-9.eE+]+) N", line))
-    assert_allclose([bottom, top], [4000.0 * VARIABLES["h"] * p.width_m, -4000.0 * VARIABLES["h"] * p.width_m],
-                    rtol=1e-9)
+    length = p.width_m - 2 * 4000.0    # the deck's strip_m
+    assert_allclose([bottom, top], [4000.0 * VARIABLES["h"] * length, -4000.0 * VARIABLES["h"] * length], rtol=1e-9)
     log = (tmp_path / "sigma1_0" / "log.lammps").read_text()
     assert "confine_bottom" not in log    # no side traction fix without a confining stress

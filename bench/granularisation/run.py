@@ -327,6 +327,8 @@ def envelope_section(diag: dict) -> list[str]:
     unconfined = runs[runs["sigma_1_Pa"] == first["sigma_1_Pa"]]
     sets = np.abs(np.r_[unconfined["lineation_pos_deg"], unconfined["lineation_neg_deg"]])
     confined = levels[levels["sigma_1_Pa"] >= 5000.0]
+    above = levels[levels["fault_median_abs_deg"] > levels["roscoe_deg"]]
+    clearly = levels[levels["fault_q25_deg"] > levels["roscoe_deg"]]
     return [
         "**H7, the pack's own friction and dilatancy** (open: the faults lie near or above the Roscoe end of "
         "the shear-band range). Theta comes from the friction of the material that faults; for a pack that is "
@@ -334,7 +336,7 @@ def envelope_section(diag: dict) -> list[str]:
         "shortened by the platens with their sides held at a confining stress sigma_1 "
         f"({', '.join(f'{v / 1e3:g}' for v in levels['sigma_1_Pa'])} kPa, ramped in over "
         f"{diagnose.T_CONFINE_S:g} s, `lateral_confinement.lmp`; `tests/test_granularisation_confinement.py` "
-        f"checks the side force against sigma_1 h L_x), {len(runs)} runs, {diag['envelope_lammps_s']:.0f} s of "
+        f"checks the side force against sigma_1 h L, L the length between the platens), {len(runs)} runs, {diag['envelope_lammps_s']:.0f} s of "
         "LAMMPS: the peak platen stress sigma_2, the dilatancy psi through the peak (the side strips' widening "
         "against the platens' shortening, from 0.8 of the peak before it, after the ramp, to 0.8 after it; "
         "-90 where the sides close by more than a shear allows) and the faults (lineation, as H5). The "
@@ -366,15 +368,19 @@ def envelope_section(diag: dict) -> list[str]:
         f"but within the scatter ({int(np.sum(sets <= first['roscoe_deg']))} of {len(sets)} sets at or below it), "
         "near where Vermeer's analysis puts a coarse material (this pack is "
         f"{diagnose.LOADING_SIZE_M[1] / diagnose.SPACING_M:.0f} floes across). With confinement the envelope "
-        "flattens, phi_t falls, tension breaks give way to shear with closing (table), and the faults turn "
-        "further from the load than the theory turns them, clearly above Roscoe at 1-5 kPa. At "
-        f"{', '.join(f'{v / 1e3:g}' for v in confined['sigma_1_Pa'])} kPa the pack compacts through its peak "
-        f"(psi {', '.join(f'{v:.0f}' for v in confined['dilatancy_deg'])} deg), "
-        f"{int(confined['faults_within_15_of_90'].sum())} of {2 * int(confined['n_runs'].sum())} sets lie within "
-        "15 deg of the perpendicular to the load and the breaks gather in a broad zone next to a platen (maps); "
-        "one pack keeps inclined sets at 43-48 deg. "
-        f"At {last['sigma_1_Pa'] / 1e3:g} kPa the mean envelope's slope is {last['envelope_slope']:.2f}: a "
-        "frictionless envelope, Coulomb's 45 deg.",
+        f"flattens (slope {first['envelope_slope']:.2f} to {last['envelope_slope']:.2f}), tension breaks give way to "
+        f"shear with closing (fractions {first['fraction_tension']:.2f} to {last['fraction_tension']:.2f} and "
+        f"{first['fraction_shear_closing']:.2f} to {last['fraction_shear_closing']:.2f}), the dilatancy through the "
+        f"peak falls ({', '.join(f'{v:.0f}' for v in levels['dilatancy_deg'])} deg) and the fault medians rise "
+        f"({', '.join(f'{v:.0f}' for v in levels['fault_median_abs_deg'])} deg), above Roscoe's angle at "
+        f"{', '.join(f'{v / 1e3:g}' for v in above['sigma_1_Pa'])} kPa (its lower quartile above it at "
+        f"{', '.join(f'{v / 1e3:g}' for v in clearly['sigma_1_Pa']) or 'none'}); "
+        f"{int(confined['faults_within_15_of_90'].sum())} of {2 * int(confined['n_runs'].sum())} sets at "
+        f"{', '.join(f'{v / 1e3:g}' for v in confined['sigma_1_Pa'])} kPa lie within 15 deg of the perpendicular "
+        "to the load. Three packs a level scatter these medians by some 10-20 deg (in the previous revision of "
+        "`diagnosis_envelope.csv`, whose side force was 3.4 % higher, the 2.5 and 5 kPa medians were 47 and 60.5 "
+        "deg), so only the trend is measured. Where the slope "
+        "falls below 1 no Coulomb angle exists (blank).",
         "",
         "![envelope](diagnosis_envelope.png)",
         "",
