@@ -167,16 +167,29 @@ def measure_lines(rows: pd.DataFrame, profiles: pd.DataFrame, fitted: dict | Non
         out += _table(band, {"floe_set": "floe set", "n_points": "points", "n_outside": "outside"}, f"outside_band_{v}")
     out += ["**Which length collapses the floe sets' mu(I) onto one curve**: one law without floe-set offsets fitted "
             "to the same steady points with I from each length; the smaller the scatter about it (reduced chi2, rms "
-            "of (mu - law) / mu_se), the better the collapse." + (
-                "" if "inertial_number_branch" in rows else
-                " The mean branch length of contacts is not among them: these groups ran before the wall cell "
-                "summed it (compute floe/contact_sums, values 9-10); a rerun of the groups adds it."), ""]
+            "of (mu - law) / mu_se), the better the collapse." + _branch_length_note(rows), ""]
     for v in sorted(rows.version.unique()):
         out += [f"Version {v}:", ""]
         out += _table(measures.length_collapse(rows[rows.version == v]),
                       {"length": "length in I", "n_points": "points", "n_floe_sets": "floe sets",
                        "reduced_chi2": "reduced chi2", "rms_z": "rms z", "status": "law"}, f"{prefix}length_collapse_{v}")
     return out
+
+
+def _branch_length_note(rows: pd.DataFrame) -> str:
+    """Which groups' rows have the mean branch length of contacts (the wall cell sums it since
+    compute floe/contact_sums; groups run before lack it)."""
+    if "inertial_number_branch" in rows and rows["inertial_number_branch"].notna().all():
+        return ""
+    groups = rows.groupby(["alpha", "beta", "pressure_target_Pa", "version"])
+    with_branch = (sum(bool(g["inertial_number_branch"].notna().any()) for _, g in groups)
+                   if "inertial_number_branch" in rows else 0)
+    if with_branch == 0:
+        return (" The mean branch length of contacts is not among them: these groups ran before the wall cell "
+                "summed it (compute floe/contact_sums, values 9-10); a rerun of the groups adds it.")
+    return (f" The mean branch length of contacts is in the rows of {with_branch} of {groups.ngroups} groups: the "
+            "others ran before the wall cell summed it (compute floe/contact_sums, values 9-10), and a rerun of "
+            "them adds it; its row below uses only the groups that have it.")
 
 
 DEMO = HERE.parent / "plan" / "results" / "default"  # the demo's own groups (bench/plan/measure.py)
