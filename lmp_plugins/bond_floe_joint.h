@@ -30,8 +30,8 @@
    Bending (keyword bending F, default F = 0: off): the joint band also resists the floes'
    relative rotation dphi = (phi_j - phi0_j) - (phi_i - phi0_i), as a beam of width L bends:
    moment M = k_b dphi with k_b = F k_n h L^3 / 12 (N m rad^-1), energy k_b dphi^2 / 2. The
-   moment's stress at the band's ends is M (L/2) / I = F k_n (L/2) |dphi| (I = F h L^3 / 12 the
-   band's effective second moment), so the failure rule reads the edge stresses:
+   moment's stress at the band's ends is M (L/2) / I = F k_n (L/2) |dphi| (I = h L^3 / 12 the
+   band's second moment of area), so the failure rule reads the edge stresses:
      Coulomb on the most stretched edge: |tau| >= mu (s sigma_t - sigma_n - F k_n (L/2) |dphi|)
      compressive cap on the other edge:  sigma_n - F k_n (L/2) |dphi| <= -s sigma_c
    Without it two discs joined at one point roll on each other freely, which a pack of

@@ -25,6 +25,7 @@ results/bench_diagnosis/ (a finished run is reused).
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from pathlib import Path
@@ -142,6 +143,14 @@ WIND_VARIANTS = {"spec k_s, Weibull 4": {}, "k_s = k_n, Weibull 4": {"k_s_Pa_m":
                                                                                    "weibull_modulus": 0.0}}
 
 
+def _lineation(breaks: pd.DataFrame, joints_in: np.ndarray, seed: int) -> tuple[pd.DataFrame, float, dict]:
+    """The lineation profile of these breaks against the joints they could have come from, its
+    random-draw level and its two fault sets (cracks.lineation, lineation_null, lineation_modes)."""
+    null = cracks.lineation_null(joints_in, len(breaks), SPACING_M, np.random.default_rng(seed))
+    profile = cracks.lineation(breaks[["x", "y"]].to_numpy(), joints_in, SPACING_M)
+    return profile, null, cracks.lineation_modes(profile, null)
+
+
 def _wind_lineation(out: Path, first: pd.DataFrame) -> dict:
     """Lineation (cracks.lineation) of a wind run's early breaks more than two spacings from the
     domain's edges, against the joints there (floes.csv, joints.csv of the run): angles from +x,
@@ -158,8 +167,7 @@ def _wind_lineation(out: Path, first: pd.DataFrame) -> dict:
 
     breaks = first[inside(first["x"], first["y"])]
     joints_in = joint_xy[inside(joint_xy[:, 0], joint_xy[:, 1])]
-    null = cracks.lineation_null(joints_in, len(breaks), SPACING_M, np.random.default_rng(0))
-    return cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joints_in, SPACING_M), null)
+    return _lineation(breaks, joints_in, 0)[2]
 
 
 def wind() -> tuple[pd.DataFrame, dict, float]:
@@ -192,6 +200,16 @@ LOADING_LAWS = {"spec k_s, Weibull 4": (SPEC_KS, 4, 0.0), "k_s = k_n, equal stre
                 "spec k_s, Weibull 4, bending": (SPEC_KS, 4, 1.0),
                 "k_s = k_n, equal strengths, bending": (1.0, 0, 1.0)}
 T_LOADING_S, V_PLATEN, SIGMA_TRACTION_PA = 40000.0, 0.01, 2.0e5    # platens: 0.33 % shortening over the run
+LOADING_MARGIN_M = 2 * SPACING_M    # breaks and joints this far from every edge are the interior's
+
+
+@functools.lru_cache(maxsize=None)
+def _loading_pack(seed: int) -> tuple[pack.BondedPack, np.ndarray]:
+    """The H5 pack of this seed and its interior joints' points [m] (shared by every law and test)."""
+    p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
+    joint_xy = pack.joint_points_m(p)
+    interior = confinement.interior(pd.DataFrame(joint_xy, columns=["x", "y"]), p, LOADING_MARGIN_M)
+    return p, np.ascontiguousarray(interior[["x", "y"]].to_numpy())    # row-major, as joint_points_m gives
 
 
 def loading() -> tuple[pd.DataFrame, dict, dict]:
@@ -202,12 +220,8 @@ def loading() -> tuple[pd.DataFrame, dict, dict]:
     rows, maps, profiles, cpu = [], {}, {}, {}
     for law_name, (ks_over_kn, weibull, bending) in LOADING_LAWS.items():
         for seed in LOADING_SEEDS:
-            p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
+            p, joints_in = _loading_pack(seed)
             variables = _loading_variables(cfg, ks_over_kn, weibull, bending, seed)
-            m = 2 * SPACING_M
-            joint_xy = pack.joint_points_m(p)
-            inside = ((joint_xy[:, 0] > m) & (joint_xy[:, 0] < p.width_m - m) & (joint_xy[:, 1] > m)
-                      & (joint_xy[:, 1] < p.height_m - m))
             n_platens = None
             for control in ("platens", "tractions"):
                 out = WORK / "loading" / f"{control}_{law_name.replace(' ', '_').replace(',', '').replace('=', 'eq')}_seed{seed}"
@@ -217,14 +231,12 @@ def loading() -> tuple[pd.DataFrame, dict, dict]:
                     else:
                         confinement.run(p, 0.0, {**variables, "sigma_max": SIGMA_TRACTION_PA}, out)
                 cpu[bending] = cpu.get(bending, 0.0) + sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
-                breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
+                breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, LOADING_MARGIN_M)
                 if control == "platens":
                     n_platens = len(breaks)
                 else:    # force control runs away after its peak and breaks nearly every joint: its first
                     breaks = breaks.iloc[:n_platens]    # breaks, as many as the platens made, are compared
-                null = cracks.lineation_null(joint_xy[inside], len(breaks), SPACING_M, np.random.default_rng(seed))
-                profile = cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside], SPACING_M)
-                modes = cracks.lineation_modes(profile, null)
+                profile, null, modes = _lineation(breaks, joints_in, seed)
                 profiles[(control, law_name, seed)] = (profile, null)
                 lines = _modes(cracks.line_angles(breaks, RADIUS_M, BAND_M)["line_deg"].to_numpy())
                 rows.append({"control": control, "law": law_name, "bending": bending, "seed": seed, "n_floes": p.n_floes,
@@ -283,17 +295,13 @@ def _friction_angle_deg(slope):
 def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
     """Platen tests of the H5 packs (spec law) with the sides held at a confining stress sigma_1: each
     run's peak sigma_2, post-peak dilatancy and fault directions (lineation); per sigma_1 the pack's
-    tangent friction angle phi_t from the mean envelope (a quadratic in sigma_1) and the shear-band angles
+    tangent friction angle phi_t from the mean envelope's local slope and the shear-band angles
     that theory gives from it: Coulomb 45 - phi_t/2, Arthur 45 - (phi_t + psi)/4, Roscoe 45 - psi/2."""
     cfg = gconfig.load(REPO / "config" / "granularisation.yaml")
     ks_over_kn, weibull, bending = LOADING_LAWS[ENVELOPE_LAW]
     rows, maps, cpu = [], {}, 0.0
     for seed in LOADING_SEEDS:
-        p = pack.build_pack(*LOADING_SIZE_M, SPACING_M, np.random.default_rng(seed))
-        m = 2 * SPACING_M
-        joint_xy = pack.joint_points_m(p)
-        inside = ((joint_xy[:, 0] > m) & (joint_xy[:, 0] < p.width_m - m) & (joint_xy[:, 1] > m)
-                  & (joint_xy[:, 1] < p.height_m - m))
+        p, joints_in = _loading_pack(seed)
         for sigma_1 in ENVELOPE_SIGMA_1_PA:
             out = WORK / "envelope" / f"sigma1_{sigma_1:g}_seed{seed}"
             if not (out / "breaks.txt").exists():
@@ -302,10 +310,8 @@ def envelope() -> tuple[pd.DataFrame, pd.DataFrame, dict, float]:
                                             "t_confine": T_CONFINE_S}, out)
             cpu += sum(t for t, _, _ in loop_times((out / "log.lammps").read_text()))
             series = pd.read_csv(out / "series.txt", sep=" ")
-            breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, m)
-            null = cracks.lineation_null(joint_xy[inside], len(breaks), SPACING_M, np.random.default_rng(seed))
-            modes = cracks.lineation_modes(cracks.lineation(breaks[["x", "y"]].to_numpy(), joint_xy[inside],
-                                                            SPACING_M), null)
+            breaks = confinement.interior(read_breaks(out / "breaks.txt"), p, LOADING_MARGIN_M)
+            modes = _lineation(breaks, joints_in, seed)[2]
             rows.append({"sigma_1_Pa": sigma_1, "seed": seed, "n_interior_breaks": len(breaks),
                          "sigma_2_peak_Pa": float(-series["sigma_2"].min()),
                          "dilatancy_deg": dilatancy_angle_deg(series, p.width_m - 2 * STRIP_M, V_PLATEN),
